@@ -128,6 +128,12 @@ pub struct WingSpec {
     pub panels_per_element: usize,
     /// Arc length \[m\] from the root covered by the lifting surface; `None`: the whole beam.
     pub aero_length_m: Option<f64>,
+    /// Spanwise position of the control points on each beam element's strip, as a fraction of
+    /// the strip from its inboard edge (one value per element, strictly between 0 and 1; see
+    /// [`nansi_uvlm::Spacing::control_fraction`] for graded elements). Used where a strip is a
+    /// whole element (`panels_per_element` = 1); sub-element strips and a strip cut by
+    /// `aero_length_m` take their midpoints. `None`: every strip at its midpoint.
+    pub control_fractions: Option<Vec<f64>>,
 }
 
 impl WingSpec {
@@ -144,6 +150,7 @@ impl WingSpec {
             chordwise_spacing: Spacing::Uniform,
             panels_per_element: 1,
             aero_length_m: None,
+            control_fractions: None,
         }
     }
 }
@@ -193,6 +200,8 @@ pub struct AeroMap {
     nc: usize,
     ns: usize,
     pub(crate) stations: Vec<Station>,
+    /// Spanwise control-point fraction of each strip ([`Lattice::control_fractions`]).
+    control_fractions: Vec<f64>,
     /// Undeformed offset d₀ \[m\] of each lattice node from its station's reference point, global,
     /// row-major like [`Lattice::nodes`].
     pub(crate) offset0: Vec<Vector3<f64>>,
@@ -244,6 +253,14 @@ impl AeroMap {
                 format!("must be > 0, got {}", wing.chord_m.min_over(la)),
             ));
         }
+        if let Some(f) = &wing.control_fractions {
+            if f.len() != ne || f.iter().any(|v| !(*v > 0.0 && *v < 1.0)) {
+                return Err(AeroelasticError::invalid(
+                    "wing.control_fractions",
+                    format!("must be {ne} values strictly between 0 and 1"),
+                ));
+            }
+        }
         let m = wing.panels_per_element;
         let s_nodes = &mesh.s_nodes;
         let eps = 1e-9 * l;
@@ -270,6 +287,14 @@ impl AeroMap {
         });
         s_st.push(la);
         let ns = stations.len() - 1;
+        let control_fractions = (0..ns)
+            .map(|j| match &wing.control_fractions {
+                Some(f) if m == 1 && (j + 1 < ns || stations[ns].xi > 1.0 - 1e-9) => {
+                    f[stations[j].a]
+                }
+                _ => 0.5,
+            })
+            .collect();
         let nc = wing.chordwise_panels;
         let mut offset0 = vec![Vector3::zeros(); (nc + 1) * (ns + 1)];
         for (j, (st, &s)) in stations.iter().zip(&s_st).enumerate() {
@@ -293,6 +318,7 @@ impl AeroMap {
             nc,
             ns,
             stations,
+            control_fractions,
             offset0,
             beam_nodes: mesh.nodes.len(),
             mean_chord_m,
@@ -366,11 +392,10 @@ impl AeroMap {
     /// The lattice of `state`, at rest (velocities are set with each
     /// [`nansi_uvlm::Uvlm::set_surface`]).
     pub fn lattice(&self, model: &BeamModel, state: &BeamState) -> Result<Lattice> {
-        Ok(Lattice::from_nodes(
-            self.nc,
-            self.ns,
-            self.surface(model, state).0,
-        )?)
+        Ok(
+            Lattice::from_nodes(self.nc, self.ns, self.surface(model, state).0)?
+                .with_control_fractions(self.control_fractions.clone())?,
+        )
     }
 
     /// Forces \[N\] on the lattice nodes (layout of [`Lattice::nodes`]) equivalent to the panel

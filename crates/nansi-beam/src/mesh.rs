@@ -32,6 +32,9 @@ pub struct Segment {
     pub k: Vector3<f64>,
     /// Index of the cross-section of this segment in [`crate::BeamModel::sections`].
     pub section: usize,
+    /// Element ends as fractions of the segment's arc length: `elements + 1` strictly
+    /// increasing values from 0 to 1. `None`: equal elements.
+    pub edges: Option<Vec<f64>>,
 }
 
 impl Segment {
@@ -43,6 +46,15 @@ impl Segment {
             elements,
             k: Vector3::zeros(),
             section,
+            edges: None,
+        }
+    }
+
+    /// Arc length [m] of element `e` of the segment.
+    fn element_length(&self, e: usize) -> f64 {
+        match &self.edges {
+            None => self.length / self.elements as f64,
+            Some(f) => self.length * (f[e + 1] - f[e]),
         }
     }
 }
@@ -140,6 +152,21 @@ impl Mesh {
             for v in seg.k.iter() {
                 check_finite(&field("k"), *v)?;
             }
+            if let Some(f) = &seg.edges {
+                let ok = f.len() == seg.elements + 1
+                    && f[0] == 0.0
+                    && f[seg.elements] == 1.0
+                    && f.windows(2).all(|w| w[1] > w[0]);
+                if !ok {
+                    return Err(BeamError::invalid(
+                        &field("edges"),
+                        format!(
+                            "must be {} strictly increasing fractions from 0 to 1",
+                            seg.elements + 1
+                        ),
+                    ));
+                }
+            }
             match &seg.start {
                 SegmentStart::Continue => {}
                 SegmentStart::Direction(d) => {
@@ -165,10 +192,10 @@ impl Mesh {
                 }
             }
             starts.push(nodes.len() - 1);
-            let dl = seg.length / seg.elements as f64;
-            let half = exp_map(&(seg.k * (0.5 * dl)));
-            let chord = chord_operator(&seg.k, dl) * Vector3::x();
-            for _ in 0..seg.elements {
+            for e in 0..seg.elements {
+                let dl = seg.element_length(e);
+                let half = exp_map(&(seg.k * (0.5 * dl)));
+                let chord = chord_operator(&seg.k, dl) * Vector3::x();
                 let frame_mid = frame * half;
                 let frame_b = frame_mid * half;
                 pos += frame_mid * chord;
@@ -245,6 +272,7 @@ mod tests {
             elements: 8,
             k: Vector3::new(0.0, 0.0, 1.0 / r),
             section: 0,
+            edges: None,
         };
         let mesh = Mesh::new(Vector3::zeros(), &[seg], 1).unwrap();
         for p in &mesh.nodes {

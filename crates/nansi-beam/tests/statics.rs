@@ -131,6 +131,7 @@ fn bend45(elements: usize) -> nansi_beam::BeamModel {
         elements,
         k: Vector3::new(0.0, 0.0, 1.0 / r),
         section: 0,
+        edges: None,
     };
     let mesh = nansi_beam::Mesh::new(Vector3::zeros(), &[seg], 1).unwrap();
     nansi_beam::BeamModel::new(mesh, vec![section(st, 1.0, [1.0, 0.5, 0.5])])

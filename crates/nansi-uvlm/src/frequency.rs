@@ -93,6 +93,8 @@ pub struct FrequencyUvlm {
     /// Ring nodes, then wake node rows 1..=R.
     all_nodes0: Vec<V3>,
     normals: Vec<V3>,
+    /// Spanwise control-point fraction of each strip ([`Lattice::control_fractions`]).
+    control_fractions: Vec<f64>,
     areas: Vec<f64>,
     gamma0: Vec<f64>,
     forces0: Vec<V3>,
@@ -296,6 +298,7 @@ impl FrequencyUvlm {
             nodes0: lattice.nodes().to_vec(),
             all_nodes0,
             normals: p.normals.clone(),
+            control_fractions: lattice.control_fractions().to_vec(),
             areas: p.areas.clone(),
             gamma0,
             forces0: Vec::new(),
@@ -495,7 +498,11 @@ impl FrequencyUvlm {
             for j in 0..ns {
                 let a = g_lerp(at(i, j), at(i + 1, j), 0.75);
                 let b = g_lerp(at(i, j + 1), at(i + 1, j + 1), 0.75);
-                let cp = g_scale(g_add(a, b), 0.5);
+                // As the lattice places it (crate::lattice::PanelGeometry).
+                let cp = match self.control_fractions[j] {
+                    f if f == 0.5 => g_scale(g_add(a, b), 0.5),
+                    f => g_lerp(a, b, f),
+                };
                 let c = g_cross(
                     g_sub(at(i + 1, j + 1), at(i, j)),
                     g_sub(at(i, j + 1), at(i + 1, j)),
@@ -750,12 +757,10 @@ impl FrequencyUvlm {
                 for j in 0..ns {
                     let k = i * ns + j;
                     let v = &mo.velocity;
+                    let f = self.control_fractions[j];
                     let vcp: C3 = std::array::from_fn(|c| {
-                        (at(v, i, j)[c] * 0.25
-                            + at(v, i + 1, j)[c] * 0.75
-                            + at(v, i, j + 1)[c] * 0.25
-                            + at(v, i + 1, j + 1)[c] * 0.75)
-                            * 0.5
+                        (at(v, i, j)[c] * 0.25 + at(v, i + 1, j)[c] * 0.75) * (1.0 - f)
+                            + (at(v, i, j + 1)[c] * 0.25 + at(v, i + 1, j + 1)[c] * 0.75) * f
                     });
                     dgs[(k, q)] = cdot(vcp, self.normals[k]) - dbc[k];
                 }

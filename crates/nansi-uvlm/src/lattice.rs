@@ -7,7 +7,10 @@
 //! Vortex rings follow Katz & Plotkin: each ring is the panel shifted a quarter of the panel
 //! downstream, so its leading segment lies on the panel's quarter-chord line and the last ring's
 //! trailing segment lies a quarter panel behind the trailing edge. Control points are at the
-//! three-quarter chord point of each panel, mid-span (the ring centroid on a uniform lattice).
+//! three-quarter chord point of each panel, at its strip's control fraction of the span between
+//! the strip's edges: one half on a uniform lattice (the ring centroid), and on a graded
+//! lattice the image of the parameter midpoint under the spacing map (see
+//! [`Spacing::control_fraction`]).
 //! Normals are the normalised cross product of the panel diagonals (paper Eq. 10).
 
 use crate::error::{count, finite, finite_points, invalid, positive, Result};
@@ -30,12 +33,36 @@ pub enum Spacing {
 impl Spacing {
     /// Fraction `0..=1` of the `k`-th of `n + 1` edges.
     pub fn fraction(&self, k: usize, n: usize) -> f64 {
-        let u = k as f64 / n as f64;
+        self.map(k as f64 / n as f64)
+    }
+
+    /// The spacing map from the parameter `u` in `0..=1` to the fraction of the interval.
+    fn map(&self, u: f64) -> f64 {
         match self {
             Spacing::Uniform => u,
             Spacing::Cosine => 0.5 * (1.0 - (std::f64::consts::PI * u).cos()),
             Spacing::CosineOuter => (0.5 * std::f64::consts::PI * u).sin(),
         }
+    }
+
+    /// Spanwise position of the control point of the `k`-th of `n` strips, as a fraction of the
+    /// strip from its edge `k` to edge `k + 1`: the image of the parameter midpoint `k + 1/2`.
+    /// One half for uniform spacing. On cosine spacing this places the control points at the
+    /// mid-angles (Multhopp's, or the semicircle rule, as in lifting-line collocation), where
+    /// the spanwise loading converges spectrally; at the geometric midpoints a cosine lattice
+    /// converges only at first order in the panel width, like a uniform one (the tip's
+    /// square-root loading is smooth in the angle, not in y).
+    pub fn control_fraction(&self, k: usize, n: usize) -> f64 {
+        if *self == Spacing::Uniform {
+            return 0.5;
+        }
+        let (a, b) = (self.fraction(k, n), self.fraction(k + 1, n));
+        (self.map((k as f64 + 0.5) / n as f64) - a) / (b - a)
+    }
+
+    /// [`Self::control_fraction`] of every one of `n` strips.
+    pub fn control_fractions(&self, n: usize) -> Vec<f64> {
+        (0..n).map(|k| self.control_fraction(k, n)).collect()
     }
 }
 
@@ -235,6 +262,9 @@ pub struct Lattice {
     ns: usize,
     nodes: Vec<[f64; 3]>,
     velocities: Vec<[f64; 3]>,
+    /// Spanwise position of each strip's control points as a fraction of the strip (module
+    /// docs), `ns` values.
+    control_fractions: Vec<f64>,
 }
 
 impl Lattice {
@@ -261,7 +291,8 @@ impl Lattice {
                 ]);
             }
         }
-        Self::from_nodes(nc, ns, nodes)
+        Self::from_nodes(nc, ns, nodes)?
+            .with_control_fractions(wing.spanwise_spacing.control_fractions(ns))
     }
 
     /// Lattice from given node coordinates \[m\] (row-major, see the module docs), at rest.
@@ -281,7 +312,32 @@ impl Lattice {
             ns,
             velocities: vec![[0.0; 3]; n],
             nodes,
+            control_fractions: vec![0.5; ns],
         })
+    }
+
+    /// The same lattice with the spanwise control-point fractions `f` (one per strip, each
+    /// strictly between 0 and 1; [`Lattice::from_nodes`] puts them at one half).
+    pub fn with_control_fractions(mut self, f: Vec<f64>) -> Result<Self> {
+        if f.len() != self.ns {
+            return Err(invalid(
+                "lattice.control_fractions",
+                format!("expected {} values, got {}", self.ns, f.len()),
+            ));
+        }
+        if let Some(v) = f.iter().find(|v| !(**v > 0.0 && **v < 1.0)) {
+            return Err(invalid(
+                "lattice.control_fractions",
+                format!("must lie strictly between 0 and 1, got {v}"),
+            ));
+        }
+        self.control_fractions = f;
+        Ok(self)
+    }
+
+    /// Spanwise control-point fraction of each strip (module docs).
+    pub fn control_fractions(&self) -> &[f64] {
+        &self.control_fractions
     }
 
     /// Panels along the chord.
@@ -400,7 +456,7 @@ pub struct PanelGeometry {
     pub ring_nodes: Vec<[f64; 3]>,
     /// Velocities of the ring nodes \[m/s\].
     pub ring_velocities: Vec<[f64; 3]>,
-    /// Control points \[m\] (3/4 panel, mid-span), one per panel.
+    /// Control points \[m\] (3/4 panel, at the strip's control fraction), one per panel.
     pub control_points: Vec<[f64; 3]>,
     /// Velocities of the control points \[m/s\].
     pub control_velocities: Vec<[f64; 3]>,
@@ -433,7 +489,12 @@ impl PanelGeometry {
         let three_quarter = |v: &[V3], i: usize, j: usize| {
             let a = lerp(at(v, i, j), at(v, i + 1, j), 0.75);
             let b = lerp(at(v, i, j + 1), at(v, i + 1, j + 1), 0.75);
-            scale(add(a, b), 0.5)
+            // The midpoint as (a + b) / 2, symmetric in a and b, so mirror-image lattices
+            // keep mirror-image control points to the last bit.
+            match l.control_fractions[j] {
+                f if f == 0.5 => scale(add(a, b), 0.5),
+                f => lerp(a, b, f),
+            }
         };
         let np = nc * ns;
         let (mut control_points, mut control_velocities) =

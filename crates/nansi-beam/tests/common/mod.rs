@@ -115,6 +115,7 @@ pub fn curved_kinked(elements: [usize; 2]) -> BeamModel {
             elements: elements[0],
             k: Vector3::new(0.1, 0.2, 0.3),
             section: 0,
+            edges: None,
         },
         Segment::straight(1.0, direction_from_angles(0.3, 0.2), elements[1], 0),
     ];

@@ -84,6 +84,12 @@ pub struct SegmentSpec {
     /// Initial twist rate and curvatures k1, k2, k3 [1/m] (paper Eq. 1). Default 0.
     #[serde(default)]
     pub curvature_1_m: [f64; 3],
+    /// Spacing of the elements along the segment, and of the lattice strips that ride on them:
+    /// "uniform" (default), "cosine" (clustered at both ends) or "cosine-outer" (clustered at
+    /// the outer end, for a wing tip). On a graded segment the control points sit at the
+    /// spacing's mid-angles ([`nansi_uvlm::Spacing::control_fraction`]).
+    #[serde(default)]
+    pub spacing: nansi_uvlm::Spacing,
 }
 
 /// A named place on the beam, for `at = "..."`.

@@ -68,6 +68,7 @@ pub fn coupled_model(case: &Case) -> Result<AeroelasticModel, CaseError> {
         chordwise_spacing: a.chordwise_spacing,
         panels_per_element: a.panels_per_element.unwrap_or(1),
         aero_length_m: a.aero_length_m,
+        control_fractions: element_control_fractions(case),
     };
     let params = uvlm_params(case, f.density_kg_m3, a.symmetry)?;
     let extra = case.trim.as_ref().map_or(0.0, |t| t.extra_weight_n);
@@ -78,6 +79,21 @@ pub fn coupled_model(case: &Case) -> Result<AeroelasticModel, CaseError> {
         m.stall = Some(stall_model(spec, case, f.speed_m_s, chord)?);
     }
     Ok(m)
+}
+
+/// The control-point fraction of every beam element's strip: the mid-angles of the graded
+/// segments (`beam.segments[].spacing`), `None` when every segment is uniform.
+fn element_control_fractions(case: &Case) -> Option<Vec<f64>> {
+    let segments = &case.beam.as_ref()?.segments;
+    segments
+        .iter()
+        .any(|s| s.spacing != nansi_uvlm::Spacing::Uniform)
+        .then(|| {
+            segments
+                .iter()
+                .flat_map(|s| s.spacing.control_fractions(s.elements))
+                .collect()
+        })
 }
 
 /// Reference area [m²] of a coupled case's coefficients (both halves with symmetry):
