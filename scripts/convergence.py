@@ -73,6 +73,7 @@ CL = ("steady CL", lambda j: j["CL"])
 CL_STALL = ("steady CL (with stall)", lambda j: j["CL"])
 RISE = ("flexible trim tip rise [m]", lambda j: j["tip_rise_m"])
 PEAK_CL = ("peak CL (prescribed wake)", lambda j: j["CL_max"])
+FLUTTER = ("flutter speed [m/s]", lambda j: j["flutter_speed_m_s"])
 
 # (study, example, command, (headline label, headline(json)), [(variant label, edits)]); the
 # last variant is the reference (the finest).
@@ -94,18 +95,26 @@ STUDIES = [
      panels("chordwise_panels", 8, (8, 16, 32), lambda n: f"{n} x 24 panels")),
     ("rect-ar6-naca0012-span", "rect-ar6-naca0012", "static", CL_STALL,
      panels("spanwise_panels", 24, (24, 48, 96), lambda n: f"8 x {n} panels")),
-    ("hale-trim-span", "hale", "trim", RISE,
-     panels("panels_per_element", 1, (1, 2, 4, 8), lambda k: f"{24 * k} spanwise panels")),
+    ("hale-trim-span", "hale", "trim", RISE, [
+        (f"{a} + {b} elements", [("elements = 16", f"elements = {a}"), ("elements = 8", f"elements = {b}")])
+        for a, b in ((16, 8), (32, 16), (64, 32), (128, 64))]),
+    ("hale-trim-span-uniform", "hale", "trim", RISE, [
+        (f"{a} + {b} uniform elements", [("elements = 16", f"elements = {a}"), ("elements = 8", f"elements = {b}"),
+                                          ('spacing = "cosine"', 'spacing = "uniform"')])
+        for a, b in ((16, 8), (32, 16), (64, 32), (128, 64))]),
+    ("hale-trim-chord", "hale", "trim", RISE,
+     panels("chordwise_panels", 4, (4, 8, 16), lambda n: f"{n} chordwise panels")),
+    ("goland-flutter-span", "goland-flutter", "flutter", FLUTTER, elements(16, (8, 16, 32))),
+    ("goland-flutter-chord", "goland-flutter", "flutter", FLUTTER,
+     panels("chordwise_panels", 16, (8, 16, 32), lambda n: f"16 x {n} panels")),
+    ("goland-flutter-wake", "goland-flutter", "flutter", FLUTTER,
+     [(f"wake {w} chords", [("wake_chords = 20.0", f"wake_chords = {w}")]) for w in (10.0, 20.0, 40.0)]),
     ("goland-rigid-gust-wake", "goland-rigid-gust", "run", ("peak CL", PEAK_CL[1]),
      [("free wake, 8 x 16", gust_mesh(8, 16, wake="free")), ("prescribed wake, 8 x 16", gust_mesh(8, 16))]),
     ("goland-rigid-gust-chord", "goland-rigid-gust", "run", PEAK_CL,
      [(f"{n} x 16, dt = c/{n}", gust_mesh(n, 16)) for n in (8, 16, 32)]),
-    ("goland-rigid-gust-two-panels", "goland-rigid-gust", "run", PEAK_CL,
-     [(f"{n} x {ns}, dt = c/{n // 2}", gust_mesh(n, ns, n // 2)) for n, ns in ((16, 16), (16, 32), (32, 16), (64, 16))]),
-    ("goland-rigid-gust-dt", "goland-rigid-gust", "run", PEAK_CL,
-     [(f"8 x 16, dt = c/{k}", gust_mesh(8, 16, k)) for k in (8, 16, 32, 64)]),
     ("goland-rigid-gust-span", "goland-rigid-gust", "run", PEAK_CL,
-     [(f"8 x {n}, dt = c/8", gust_mesh(8, n)) for n in (16, 32, 64)]),
+     [(f"8 x {n}, dt = c/8", gust_mesh(8, n)) for n in (8, 16, 32)]),
 ]
 
 

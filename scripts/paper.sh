@@ -50,6 +50,10 @@ figure() {
   fi
 }
 
+# The paper's lattice: uniform strips on the beam elements (the shipped cases grade the outer
+# ones toward the tip; see docs/paper.md, Table 2).
+UNIFORM='spacing "uniform"'
+
 # case_with FILE KEY VALUE...: a copy of FILE with each "KEY = ..." line set to VALUE.
 case_with() {
   local src=$1; shift
@@ -62,23 +66,25 @@ case_with() {
 }
 
 if [ "$what" = table2 ] || [ "$what" = all ]; then
-  $N trim cases/hale.toml --json --out "$OUT/table2" --overwrite | tee "$OUT/table2.json"
+  case_with cases/hale.toml $UNIFORM > "$OUT/hale_table2.toml"
+  $N trim "$OUT/hale_table2.toml" --json --out "$OUT/table2" --overwrite | tee "$OUT/table2.json"
 fi
 if [ "$what" = fig8 ] || [ "$what" = all ]; then
-  $N run cases/goland-gust.toml --out "$OUT/fig8" --overwrite --json > "$OUT/fig8.json"
+  case_with cases/goland-gust.toml $UNIFORM > "$OUT/goland_gust_fig8.toml"
+  $N run "$OUT/goland_gust_fig8.toml" --out "$OUT/fig8" --overwrite --json > "$OUT/fig8.json"
   figure "$OUT/fig8/plots/tip.png" "fig08_goland_gust_tip.png"
 fi
 if [ "$what" = fig10 ] || [ "$what" = all ]; then
   for a in ${FIG10_ALPHAS:-4 6.5 8 10 12 14 16}; do
     # Wind frame (gravity along -z of the wing), as in docs/paper.md.
-    case_with cases/hale.toml alpha_deg "$a" level_flight false > "$OUT/hale_aoa_$a.toml"
+    case_with cases/hale.toml $UNIFORM alpha_deg "$a" level_flight false > "$OUT/hale_aoa_$a.toml"
     $N run "$OUT/hale_aoa_$a.toml" --out "$OUT/fig10_aoa_$a" --overwrite --json > "$OUT/fig10_aoa_$a.json" || true
     figure "$OUT/fig10_aoa_$a/plots/tip.png" "fig10_hale_aoa_${a}.png"
   done
 fi
 if [ "$what" = fig11 ] || [ "$what" = all ]; then
   for lg in ${FIG11_LENGTHS:-15 20 25 30}; do
-    case_with cases/hale-gust.toml length_chords "$lg" > "$OUT/hale_gust_lg_$lg.toml"
+    case_with cases/hale-gust.toml $UNIFORM length_chords "$lg" > "$OUT/hale_gust_lg_$lg.toml"
     $N run "$OUT/hale_gust_lg_$lg.toml" --out "$OUT/fig11_lg_$lg" --overwrite --json > "$OUT/fig11_lg_$lg.json" || true
     figure "$OUT/fig11_lg_$lg/plots/tip.png" "fig11_hale_gust_lg_${lg}.png"
   done
@@ -86,7 +92,7 @@ fi
 if [ "$what" = fig12 ] || [ "$what" = all ]; then
   for vg in ${FIG12_SPEEDS_FT_S:-10 15 20 25}; do
     ms=$(awk "BEGIN { print $vg * 0.3048 }")
-    case_with cases/hale-gust.toml amplitude_m_s "$ms" > "$OUT/hale_gust_vg_$vg.toml"
+    case_with cases/hale-gust.toml $UNIFORM amplitude_m_s "$ms" > "$OUT/hale_gust_vg_$vg.toml"
     $N run "$OUT/hale_gust_vg_$vg.toml" --out "$OUT/fig12_vg_$vg" --overwrite --json > "$OUT/fig12_vg_$vg.json" || true
     figure "$OUT/fig12_vg_$vg/plots/tip.png" "fig12_hale_gust_vg_${vg}ftps.png"
   done
@@ -104,16 +110,16 @@ if [ "$what" = fig15 ] || [ "$what" = all ]; then
 fi
 if [ "$what" = fig16 ] || [ "$what" = all ]; then
   for a in ${FIG16_ALPHAS:-6.5 16}; do
-    case_with cases/hale-stall.toml alpha_deg "$a" level_flight false > "$OUT/hale_stall_aoa_$a.toml"
+    case_with cases/hale-stall.toml $UNIFORM alpha_deg "$a" level_flight false > "$OUT/hale_stall_aoa_$a.toml"
     $N run "$OUT/hale_stall_aoa_$a.toml" --out "$OUT/fig16_stall_aoa_$a" --overwrite --json > "$OUT/fig16_stall_aoa_$a.json" || true
     figure "$OUT/fig16_stall_aoa_$a/plots/tip.png" "fig16_hale_stall_aoa_${a}.png"
-    case_with cases/hale.toml alpha_deg "$a" level_flight false > "$OUT/hale_nostall_aoa_$a.toml"
+    case_with cases/hale.toml $UNIFORM alpha_deg "$a" level_flight false > "$OUT/hale_nostall_aoa_$a.toml"
     [ -f "$OUT/fig10_aoa_$a/summary.json" ] || $N run "$OUT/hale_nostall_aoa_$a.toml" --out "$OUT/fig10_aoa_$a" --overwrite --json > "$OUT/fig10_aoa_$a.json" || true
   done
 fi
 if [ "$what" = fig17 ] || [ "$what" = all ]; then
   # V_G = 20 ft/s, L_G = 30 chords from trim, with and without stall.
-  case_with cases/hale-gust.toml length_chords 30 > "$OUT/hale_gust_lg_30.toml"
+  case_with cases/hale-gust.toml $UNIFORM length_chords 30 > "$OUT/hale_gust_lg_30.toml"
   sed 's|^\[wake\]|[stall]\npolar = "naca0012-sheldahl"\nsymmetric = true\n\n[wake]|' "$OUT/hale_gust_lg_30.toml" > "$OUT/hale_gust_stall_lg_30.toml"
   $N run "$OUT/hale_gust_stall_lg_30.toml" --out "$OUT/fig17_stall" --overwrite --json > "$OUT/fig17_stall.json" || true
   figure "$OUT/fig17_stall/plots/tip.png" "fig17_hale_gust_stall.png"
@@ -128,7 +134,7 @@ if [ "$what" = fig14b ] || [ "$what" = all ]; then
   done
 fi
 if [ "$what" = fig13 ] || [ "$what" = all ]; then
-  case_with cases/hale-gust.toml length_chords 30 > "$OUT/hale_gust_lg_30.toml"
+  case_with cases/hale-gust.toml $UNIFORM length_chords 30 > "$OUT/hale_gust_lg_30.toml"
   $N run "$OUT/hale_gust_lg_30.toml" --out "$OUT/fig13" --overwrite --json > "$OUT/fig13.json" || true
   figure "$OUT/fig13/plots/snapshots.png" "fig13_hale_gust_snapshots.png"
   figure "$OUT/fig13/plots/wake_side.png" "fig13_hale_gust_wake_side.png"

@@ -11,7 +11,7 @@ use nansi_aeroelastic::*;
 use nansi_beam::residual::{elem_offset, node_offset, Assembler, LoadInput, RateMap};
 use nansi_beam::rotation::rotation;
 use nansi_beam::BeamState;
-use nansi_uvlm::{Freestream, GeometryChange};
+use nansi_uvlm::{Freestream, GeometryChange, Spacing};
 
 /// The state with unknowns `x0 + h dx` (rotation increments composed onto `base.rot`).
 fn perturbed(base: &BeamState, x0: &[f64], dx: &[f64], h: f64) -> (Vec<f64>, BeamState) {
@@ -201,8 +201,8 @@ fn zero_density_gives_the_in_vacuo_modes() {
 
 /// Goland flutter point with `n` beam elements (= spanwise panels), `nc` chordwise panels and
 /// a wake of `wake_chords` chords, ρ = 1.02, from a sweep bracketing it: (speed, frequency).
-fn goland_flutter(n: usize, nc: usize, wake_chords: f64) -> (f64, f64) {
-    let mut model = goland(n, nc, 1);
+fn goland_flutter(n: usize, nc: usize, wake_chords: f64, spacing: Spacing) -> (f64, f64) {
+    let mut model = goland_spaced(n, nc, 1, spacing);
     model.uvlm.density_kg_m3 = 1.02;
     let settings = FlutterSettings {
         speeds_m_s: vec![150.0, 175.0],
@@ -219,7 +219,7 @@ fn goland_flutter(n: usize, nc: usize, wake_chords: f64) -> (f64, f64) {
         .find(|c| c.onset && c.mode == 1)
         .expect("a flutter crossing between 150 and 175 m/s");
     println!(
-        "Goland {n} x {nc} panels, wake {wake_chords} chords: {:.3} m/s, {:.3} rad/s ({:.1} s)",
+        "Goland {n} ({spacing:?}) x {nc} panels, wake {wake_chords} chords: {:.3} m/s, {:.3} rad/s ({:.1} s)",
         f.speed_m_s,
         f.frequency_rad_s,
         t.elapsed().as_secs_f64()
@@ -228,32 +228,44 @@ fn goland_flutter(n: usize, nc: usize, wake_chords: f64) -> (f64, f64) {
     (f.speed_m_s, f.frequency_rad_s)
 }
 
-/// Flutter point against spanwise and chordwise panels and wake length (about 15 s).
+/// Flutter point against spanwise and chordwise panels and wake length, on uniform strips (the
+/// kind of lattice of the literature's values) and on strips graded toward the tip with the
+/// control points at the mid-angles (the shipped example's; about 40 s). The uniform strips
+/// converge at first order in the spanwise panels (8, 16, 32: 163.5, 166.4, 168.0 m/s at 16
+/// chordwise), the graded ones are converged spanwise at 8 and tend to the same limit.
 #[test]
 #[ignore]
 fn goland_flutter_mesh_study() {
-    let base = (16, 8, 20.0);
+    use Spacing::{CosineOuter as G, Uniform as U};
     let mut rows = Vec::new();
-    for (n, nc, w) in [
-        base,
-        (8, 8, 20.0),
-        (32, 8, 20.0),
-        (16, 4, 20.0),
-        (16, 16, 20.0),
-        (16, 8, 10.0),
-        (16, 8, 40.0),
-        (32, 16, 20.0),
+    for (n, nc, w, sp) in [
+        (8, 8, 20.0, U),
+        (16, 8, 20.0, U),
+        (32, 8, 20.0, U),
+        (16, 4, 20.0, U),
+        (16, 16, 20.0, U),
+        (16, 8, 10.0, U),
+        (16, 8, 40.0, U),
+        (32, 16, 20.0, U),
+        (8, 16, 20.0, G),
+        (32, 16, 20.0, G),
+        (16, 8, 20.0, G),
+        (16, 16, 10.0, G),
+        (16, 16, 40.0, G),
+        (16, 16, 20.0, G),
+        (16, 32, 20.0, G),
     ] {
-        let (v, om) = goland_flutter(n, nc, w);
-        rows.push((n, nc, w, v, om));
+        let (v, om) = goland_flutter(n, nc, w, sp);
+        rows.push((n, nc, w, sp, v, om));
     }
     // Each mesh against the literature (as in goland_flutter_speed_and_frequency) and against
     // the finest mesh of the study (the last row), which shows how far each is from converged.
-    let (vf, of) = (rows[rows.len() - 1].3, rows[rows.len() - 1].4);
-    for (n, nc, w, v, om) in &rows {
+    let (vf, of) = (rows[rows.len() - 1].4, rows[rows.len() - 1].5);
+    for (n, nc, w, sp, v, om) in &rows {
+        let strips = if *sp == U { "uniform" } else { "graded" };
         report(
-            &format!("Goland flutter (ρ = 1.02), mesh study: {n} spanwise x {nc} chordwise panels, wake {w} chords"),
-            "UVLM: ~165 m/s, ~69 rad/s (Murua, Palacios & Graham 2012); finest mesh (32 x 16)",
+            &format!("Goland flutter (ρ = 1.02), mesh study: {n} {strips} spanwise x {nc} chordwise panels, wake {w} chords"),
+            "UVLM: ~165 m/s, ~69 rad/s (Murua, Palacios & Graham 2012); finest mesh (16 graded x 32)",
             &format!("{v:.2} m/s, {om:.2} rad/s"),
             &format!(
                 "{:+.2} %, {:+.2} % (finest: {:+.2} %, {:+.2} %)",
@@ -267,23 +279,25 @@ fn goland_flutter_mesh_study() {
     }
 }
 
-/// Goland wing, ρ = 1.02 kg/m³, about the undeformed state (no gravity, zero angle), at the
-/// finest mesh of the study (32 spanwise x 16 chordwise panels, wake 20 chords). References
-/// (UVLM): Murua, Palacios & Graham, Prog. Aerosp. Sci. 55 (2012): about 165 m/s; Wang 1999:
-/// 163.8 m/s; frequency about 69 rad/s.
+/// Goland wing, ρ = 1.02 kg/m³, about the undeformed state (no gravity, zero angle), on 32
+/// uniform spanwise x 16 chordwise panels, wake 20 chords: the kind of lattice of the
+/// literature's values. References (UVLM): Murua, Palacios & Graham, Prog. Aerosp. Sci. 55
+/// (2012): about 165 m/s; Wang 1999: 163.8 m/s; frequency about 69 rad/s. This lattice is not
+/// converged: uniform strips converge at first order spanwise, and graded strips put the
+/// mesh limit near 171 m/s, 69.6 rad/s (goland_flutter_mesh_study), 3.5 % above 165 m/s.
 #[test]
 fn goland_flutter_speed_and_frequency() {
-    let (v, om) = goland_flutter(32, 16, 20.0);
+    let (v, om) = goland_flutter(32, 16, 20.0, Spacing::Uniform);
     let (ev, ew, eo) = ((v - 165.0) / 165.0, (v - 163.8) / 163.8, (om - 69.0) / 69.0);
     report(
-        "Goland wing flutter speed, ρ = 1.02, 32 x 16 panels, wake 20 chords",
+        "Goland wing flutter speed, ρ = 1.02, 32 uniform x 16 panels, wake 20 chords",
         "UVLM: ~165 m/s (Murua, Palacios & Graham 2012); 163.8 m/s (Wang 1999)",
         &format!("{v:.2} m/s"),
         &format!("{:+.2} % / {:+.2} %", 100.0 * ev, 100.0 * ew),
         "goland_flutter_speed_and_frequency",
     );
     report(
-        "Goland wing flutter frequency, ρ = 1.02, 32 x 16 panels, wake 20 chords",
+        "Goland wing flutter frequency, ρ = 1.02, 32 uniform x 16 panels, wake 20 chords",
         "UVLM: ~69 rad/s (Murua, Palacios & Graham 2012)",
         &format!("{om:.2} rad/s"),
         &format!("{:+.2} %", 100.0 * eo),
@@ -291,6 +305,26 @@ fn goland_flutter_speed_and_frequency() {
     );
     assert!(ev.abs() < 0.02, "flutter speed {v} m/s");
     assert!(eo.abs() < 0.03, "flutter frequency {om} rad/s");
+}
+
+/// The shipped example's lattice (16 strips graded toward the tip x 16 chordwise) is converged:
+/// within 1 % of twice the chordwise panels and within 0.2 % of half the strips (uniform strips
+/// move the flutter speed by 1.8 % from 16 to 32).
+#[test]
+fn goland_flutter_on_graded_strips_is_mesh_converged() {
+    let g = Spacing::CosineOuter;
+    let (v, om) = goland_flutter(16, 16, 20.0, g);
+    let (v_chord, om_chord) = goland_flutter(16, 32, 20.0, g);
+    let (v_span, _) = goland_flutter(8, 16, 20.0, g);
+    let (ec, es) = ((v - v_chord) / v_chord, (v - v_span) / v_span);
+    report(
+        "Goland flutter speed, 16 graded x 16 panels (goland-flutter), against 16 x 32 and 8 x 16",
+        &format!("{v_chord:.2} m/s (16 x 32), {v_span:.2} m/s (8 x 16)"),
+        &format!("{v:.2} m/s, {om:.2} rad/s (16 x 32: {om_chord:.2} rad/s)"),
+        &format!("{:+.2} % / {:+.2} %", 100.0 * ec, 100.0 * es),
+        "goland_flutter_on_graded_strips_is_mesh_converged",
+    );
+    assert!(ec.abs() < 0.01 && es.abs() < 0.002, "{ec} {es}");
 }
 
 /// Regression: on the HALE wing at 4° two tracks followed the same eigenvalue (tracks 0 and 1

@@ -284,6 +284,20 @@ mod tests {
     }
 
     #[test]
+    fn graded_segment_puts_the_nodes_at_its_edges() {
+        let mut seg = Segment::straight(2.0, Vector3::y(), 4, 0);
+        seg.edges = Some(vec![0.0, 0.1, 0.5, 0.8, 1.0]);
+        let mesh = Mesh::new(Vector3::zeros(), &[seg.clone()], 1).unwrap();
+        for (s, f) in mesh.s_nodes.iter().zip([0.0, 0.1, 0.5, 0.8, 1.0]) {
+            assert_relative_eq!(*s, 2.0 * f, epsilon = 1e-14);
+        }
+        assert_relative_eq!(mesh.nodes[2].y, 1.0, epsilon = 1e-14);
+        seg.edges = Some(vec![0.0, 0.5, 0.4, 0.8, 1.0]);
+        let e = Mesh::new(Vector3::zeros(), &[seg], 1).unwrap_err();
+        assert!(e.to_string().contains("segments[0].edges"), "{e}");
+    }
+
+    #[test]
     fn kink_turns_the_frame_exactly() {
         let segs = [
             Segment::straight(2.0, Vector3::y(), 2, 0),

@@ -213,7 +213,8 @@ fn flutter_finds_the_goland_flutter_speed_and_writes_its_folder() {
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
     let vf = v["flutter_speed_m_s"].as_f64().unwrap();
-    assert!((vf - 165.0).abs() < 0.02 * 165.0, "{vf}");
+    // 169.8 m/s at the shipped mesh, within 1 % of 16 x 32 (goland_flutter_mesh_study).
+    assert!((vf - 170.6).abs() < 0.01 * 170.6, "{vf}");
     assert!(v["divergence_speed_m_s"].is_null());
     assert_eq!(v["speeds_m_s"].as_array().unwrap().len(), 7);
     assert!(v["modes"][0]["damping_ratio"].as_array().unwrap().len() == 7);

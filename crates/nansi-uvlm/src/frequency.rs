@@ -499,9 +499,11 @@ impl FrequencyUvlm {
                 let a = g_lerp(at(i, j), at(i + 1, j), 0.75);
                 let b = g_lerp(at(i, j + 1), at(i + 1, j + 1), 0.75);
                 // As the lattice places it (crate::lattice::PanelGeometry).
-                let cp = match self.control_fractions[j] {
-                    f if f == 0.5 => g_scale(g_add(a, b), 0.5),
-                    f => g_lerp(a, b, f),
+                let f = self.control_fractions[j];
+                let cp = if f == 0.5 {
+                    g_scale(g_add(a, b), 0.5)
+                } else {
+                    g_lerp(a, b, f)
                 };
                 let c = g_cross(
                     g_sub(at(i + 1, j + 1), at(i, j)),

@@ -36,6 +36,11 @@ impl Spacing {
         self.map(k as f64 / n as f64)
     }
 
+    /// All `n + 1` edge fractions, 0 to 1.
+    pub fn fractions(&self, n: usize) -> Vec<f64> {
+        (0..=n).map(|k| self.fraction(k, n)).collect()
+    }
+
     /// The spacing map from the parameter `u` in `0..=1` to the fraction of the interval.
     fn map(&self, u: f64) -> f64 {
         match self {
@@ -491,9 +496,11 @@ impl PanelGeometry {
             let b = lerp(at(v, i, j + 1), at(v, i + 1, j + 1), 0.75);
             // The midpoint as (a + b) / 2, symmetric in a and b, so mirror-image lattices
             // keep mirror-image control points to the last bit.
-            match l.control_fractions[j] {
-                f if f == 0.5 => scale(add(a, b), 0.5),
-                f => lerp(a, b, f),
+            let f = l.control_fractions[j];
+            if f == 0.5 {
+                scale(add(a, b), 0.5)
+            } else {
+                lerp(a, b, f)
             }
         };
         let np = nc * ns;

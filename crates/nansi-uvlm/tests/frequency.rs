@@ -33,8 +33,17 @@ impl Lcg {
     }
 }
 
+/// The test lattice on `nodes`: its strips graded toward the tip ([`setup`]), so the control
+/// points sit off the strips' middles (Spacing::control_fraction).
+fn graded(nodes: Vec<[f64; 3]>) -> Lattice {
+    Lattice::from_nodes(NC, NS, nodes)
+        .and_then(|l| l.with_control_fractions(Spacing::CosineOuter.control_fractions(NS)))
+        .unwrap()
+}
+
 fn setup() -> (Lattice, UvlmParams, [f64; 3], f64) {
     let mut wing = WingGeometry::rectangular_half(3.0, CHORD, NC, NS);
+    wing.spanwise_spacing = Spacing::CosineOuter;
     wing.stations[1].twist_rad = (-3f64).to_radians();
     wing.stations[1].leading_edge_m[0] = 0.3;
     wing.camber = Camber::Naca4 {
@@ -51,7 +60,7 @@ fn setup() -> (Lattice, UvlmParams, [f64; 3], f64) {
         .zip(&d)
         .map(|(p, d)| [p[0] + d[0], p[1] + d[1], p[2] + d[2]])
         .collect();
-    let lattice = Lattice::from_nodes(NC, NS, nodes).unwrap();
+    let lattice = graded(nodes);
     let params = UvlmParams {
         density_kg_m3: 1.2,
         symmetry: true,
@@ -90,8 +99,7 @@ fn steady(
     nodes: &[[f64; 3]],
     vel: &[[f64; 3]],
 ) -> Vec<[f64; 3]> {
-    let l = Lattice::from_nodes(NC, NS, nodes.to_vec()).unwrap();
-    let mut u = Uvlm::new(l, *params).unwrap();
+    let mut u = Uvlm::new(graded(nodes.to_vec()), *params).unwrap();
     u.set_surface(nodes, vel, GeometryChange::Deformed).unwrap();
     let flow = Freestream { velocity_m_s: fs };
     u.solve_steady(0.0, &flow, ROWS as f64 * U * dt)

@@ -39,6 +39,31 @@ fn steady_rectangular_wing_lift_slope_matches_converged_vlm() {
     }
 }
 
+/// Regression: on cosine spanwise spacing the control points sat at the strips' geometric
+/// middles, and the lift converged at first order in the panel width, as on a uniform lattice
+/// (AR 8, 8 chordwise, 16 panels: +3.6 % uniform, +3.0 % cosine, from the limit). At the mid-angles the
+/// cosine lattice is converged at 16 panels; the uniform one is not, and both tend to the same
+/// limit.
+#[test]
+fn cosine_spacing_converges_spectrally_with_mid_angle_control_points() {
+    let cl = |ns: usize, spacing: Spacing| {
+        let mut wing = WingGeometry::rectangular(8.0, 1.0, 8, ns);
+        wing.spanwise_spacing = spacing;
+        let lattice = Lattice::from_geometry(&wing).unwrap();
+        steady_cl(&lattice, 5f64.to_radians(), &UvlmParams::default())
+            .coefficients
+            .cl
+    };
+    let fine = cl(128, Spacing::Cosine);
+    let coarse = (cl(16, Spacing::Cosine) - fine) / fine;
+    let uniform = (cl(16, Spacing::Uniform) - fine) / fine;
+    let uniform_fine = (cl(128, Spacing::Uniform) - fine) / fine;
+    println!("cosine 16 vs 128: {coarse:.2e}; uniform 16: {uniform:.2e}, uniform 128: {uniform_fine:.2e}");
+    assert!(coarse.abs() < 2e-4, "{coarse}");
+    assert!(uniform > 0.02, "{uniform}");
+    assert!(uniform_fine.abs() < uniform / 5.0, "{uniform_fine}");
+}
+
 /// Elliptic planform (straight quarter-chord line), cosine spanwise spacing that puts the
 /// zero-chord tips on nodes; aspect ratio `ar`, root chord 1.
 fn elliptic_wing(ar: f64, nc: usize, ns: usize) -> Lattice {

@@ -251,30 +251,29 @@ fn level_flight_turns_gravity_in_coupled_statics() {
     assert!(ux(&level).abs() < 0.2 * ux(&wing).abs());
 }
 
-/// Issue-level convergence check of the HALE trim (level flight, the shipped `hale` case):
-/// doubling the spanwise panels (96 → 192, 4 and 8 panels per beam element) and the chordwise
-/// panels (4 → 8 at 192 spanwise) each change the tip rise by less than 1 % between the two
-/// finest levels. (Halving the time step of the time march at trim changes the steady tip rise
-/// by 0 %: `hale_trim_static_vs_time_march` in nansi-aeroelastic.)
+/// Issue-level convergence check of the HALE trim (level flight, the shipped `hale` case, its
+/// outer segment graded toward the kink and the tip): doubling the beam elements and the lattice
+/// strips on them (64 + 32 → 128 + 64) and the chordwise panels (4 → 8 at 128 + 64) each change
+/// the tip rise by less than 1 % between the two finest levels. (Halving the time step of the
+/// time march at trim changes the steady tip rise by 0 %: `hale_trim_static_vs_time_march` in
+/// nansi-aeroelastic.)
 #[test]
 #[ignore = "slow: about a minute of HALE trims on fine lattices"]
 fn hale_trim_tip_rise_converges_with_panels() {
     let base = nansi::examples::example("hale").unwrap();
-    let rise = |ppe: usize, nc: usize| {
+    let rise = |k: usize, nc: usize| {
         let text = base
-            .replace(
-                "panels_per_element = 1",
-                &format!("panels_per_element = {ppe}"),
-            )
+            .replace("elements = 16", &format!("elements = {}", 16 * k))
+            .replace("elements = 8", &format!("elements = {}", 8 * k))
             .replace("chordwise_panels = 4", &format!("chordwise_panels = {nc}"));
         nansi::analysis::trim::trim(&Case::from_toml(&text).unwrap())
             .unwrap()
             .result
             .tip_rise_m
     };
-    let (s96, s192, c8) = (rise(4, 4), rise(8, 4), rise(8, 8));
-    let span = (s192 - s96) / s96;
-    let chord = (c8 - s192) / s192;
+    let (s64, s128, c8) = (rise(4, 4), rise(8, 4), rise(8, 8));
+    let span = (s128 - s64) / s64;
+    let chord = (c8 - s128) / s128;
     let row = |case: &str, ours: String, err: f64| {
         println!(
             "{}",
@@ -288,13 +287,13 @@ fn hale_trim_tip_rise_converges_with_panels() {
         );
     };
     row(
-        "HALE trim tip rise, spanwise panels 96 → 192 (4 chordwise)",
-        format!("{s96:.4} → {s192:.4} m"),
+        "HALE trim tip rise, elements and strips 64 + 32 → 128 + 64 (4 chordwise)",
+        format!("{s64:.4} → {s128:.4} m"),
         span,
     );
     row(
-        "HALE trim tip rise, chordwise panels 4 → 8 (192 spanwise)",
-        format!("{s192:.4} → {c8:.4} m"),
+        "HALE trim tip rise, chordwise panels 4 → 8 (128 + 64 strips)",
+        format!("{s128:.4} → {c8:.4} m"),
         chord,
     );
     assert!(span.abs() < 0.01 && chord.abs() < 0.01);

@@ -5,7 +5,7 @@
 use nalgebra::{Matrix3, Vector3};
 use nansi_aeroelastic::{AeroelasticModel, WingSpec};
 use nansi_beam::{direction_from_angles, BeamModel, Mesh, PointMass, Section, Segment, Stiffness};
-use nansi_uvlm::UvlmParams;
+use nansi_uvlm::{Spacing, UvlmParams};
 
 /// Standard gravity [m/s²].
 pub const G: f64 = 9.80665;
@@ -92,6 +92,11 @@ pub const GOLAND_CHORD: f64 = 1.8288;
 /// thin-section values are taken about the CG: I₃₃ (about b3, chordwise distribution) = I₁₁,
 /// I₂₂ (about b2, thickness distribution) = 1e-3 I₁₁. They move only high modes.
 pub fn goland_beam(n: usize) -> BeamModel {
+    goland_beam_spaced(n, Spacing::Uniform)
+}
+
+/// [`goland_beam`] with its elements spaced by `spacing` along the span.
+pub fn goland_beam_spaced(n: usize, spacing: Spacing) -> BeamModel {
     let (mu, c) = (35.71, GOLAND_CHORD);
     let x2 = -(0.43 - 0.33) * c; // b2 points forward; the CG is aft of the EA
     let st = Stiffness {
@@ -107,29 +112,29 @@ pub fn goland_beam(n: usize) -> BeamModel {
         Matrix3::from_diagonal(&Vector3::new(i11, 1e-3 * i11, i11))
     })
     .unwrap();
-    let mesh = Mesh::new(
-        Vector3::zeros(),
-        &[Segment::straight(6.096, Vector3::y(), n, 0)],
-        1,
-    )
-    .unwrap();
+    let mut seg = Segment::straight(6.096, Vector3::y(), n, 0);
+    seg.edges = (spacing != Spacing::Uniform).then(|| spacing.fractions(n));
+    let mesh = Mesh::new(Vector3::zeros(), &[seg], 1).unwrap();
     BeamModel::new(mesh, vec![sec])
 }
 
 /// Goland coupled model, ρ = 1.225, symmetry, `nc` chordwise panels.
 pub fn goland(n: usize, nc: usize, rows: usize) -> AeroelasticModel {
+    goland_spaced(n, nc, rows, Spacing::Uniform)
+}
+
+/// [`goland`] with its elements, and the lattice strips on them, spaced by `spacing`, the
+/// control points at the spacing's mid-angles.
+pub fn goland_spaced(n: usize, nc: usize, rows: usize, spacing: Spacing) -> AeroelasticModel {
+    let mut wing = WingSpec::constant(GOLAND_CHORD, 0.33, nc);
+    wing.control_fractions = (spacing != Spacing::Uniform).then(|| spacing.control_fractions(n));
     let uv = UvlmParams {
         density_kg_m3: 1.225,
         symmetry: true,
         max_wake_rows: rows,
         ..UvlmParams::default()
     };
-    AeroelasticModel::new(
-        goland_beam(n),
-        WingSpec::constant(GOLAND_CHORD, 0.33, nc),
-        uv,
-    )
-    .unwrap()
+    AeroelasticModel::new(goland_beam_spaced(n, spacing), wing, uv).unwrap()
 }
 
 /// Prints one row of docs/validation.md (collected by `scripts/validation.sh`).

@@ -187,11 +187,11 @@ pub struct AeroelasticStatic {
 /// `nansi static` of any family.
 pub enum StaticResult {
     /// A structure under its loads.
-    Structure(BeamStatic),
+    Structure(Box<BeamStatic>),
     /// A rigid wing.
-    RigidWing(SteadyWing),
+    RigidWing(Box<SteadyWing>),
     /// A wing on a beam.
-    Coupled(AeroelasticStatic),
+    Coupled(Box<AeroelasticStatic>),
 }
 
 impl StaticResult {
@@ -219,9 +219,9 @@ pub fn static_of(case: &Case) -> Result<StaticResult> {
     case.validate_controls()?;
     check_memory(case, Analysis::Static)?;
     let r = match case.family()? {
-        Family::Structure => StaticResult::Structure(beam_static(case)?),
-        Family::RigidWing => StaticResult::RigidWing(steady_wing(case)?),
-        Family::Coupled => StaticResult::Coupled(aeroelastic_static(case)?),
+        Family::Structure => StaticResult::Structure(Box::new(beam_static(case)?)),
+        Family::RigidWing => StaticResult::RigidWing(Box::new(steady_wing(case)?)),
+        Family::Coupled => StaticResult::Coupled(Box::new(aeroelastic_static(case)?)),
     };
     match &r {
         StaticResult::Structure(r) => super::ensure_finite(&r.summary)?,

@@ -83,7 +83,7 @@ pub fn beam_model(case: &Case) -> Result<BeamModel, CaseError> {
             k: v3(s.curvature_1_m),
             section,
             edges: (s.spacing != nansi_uvlm::Spacing::Uniform)
-                .then(|| (0..=s.elements).map(|k| s.spacing.fraction(k, s.elements)).collect()),
+                .then(|| s.spacing.fractions(s.elements)),
         });
     }
     let mesh =
