@@ -43,12 +43,13 @@ def edited(text, edits):
 
 
 def gust_mesh(nc, ns, per_chord=None, wake="prescribed"):
-    """The rigid Goland gust case at nc x ns panels and per_chord steps per chord (default: one
-    step per chordwise panel), 30 chords of travel, with the wake model given."""
+    """A Goland gust case at nc x ns panels (ns None: the beam's strips) and per_chord steps per
+    chord (default: one step per chordwise panel), 30 chords of travel, with the wake model
+    given."""
     k = per_chord or nc
     return [
         ("=chordwise_panels", nc),
-        ("=spanwise_panels", ns),
+        *([("=spanwise_panels", ns)] if ns else []),
         ("=dt_chords", 1.0 / k),
         ("=steps", 30 * k),
         ("=max_rows", 30 * k),
@@ -74,6 +75,8 @@ CL_STALL = ("steady CL (with stall)", lambda j: j["CL"])
 RISE = ("flexible trim tip rise [m]", lambda j: j["tip_rise_m"])
 PEAK_CL = ("peak CL (prescribed wake)", lambda j: j["CL_max"])
 FLUTTER = ("flutter speed [m/s]", lambda j: j["flutter_speed_m_s"])
+RMS_ROOT = ("RMS root bending (out of plane) over 20 s [N m]", lambda j: next(
+    c["rms"] for c in j["turbulence"]["channels"] if c["name"] == "root_bending_oop_N_m"))
 
 # (study, example, command, (headline label, headline(json)), [(variant label, edits)]); the
 # last variant is the reference (the finest).
@@ -102,6 +105,10 @@ STUDIES = [
         (f"{a} + {b} uniform elements", [("elements = 16", f"elements = {a}"), ("elements = 8", f"elements = {b}"),
                                           ('spacing = "cosine"', 'spacing = "uniform"')])
         for a, b in ((16, 8), (32, 16), (64, 32), (128, 64))]),
+    ("hale-trim-finest", "hale", "trim", RISE,
+     [("16 + 8 elements, 4 chordwise", []),
+      ("128 + 64 elements, 16 chordwise", [("elements = 16", "elements = 128"), ("elements = 8", "elements = 64"),
+                                           ("chordwise_panels = 4", "chordwise_panels = 16")])]),
     ("hale-trim-chord", "hale", "trim", RISE,
      panels("chordwise_panels", 4, (4, 8, 16), lambda n: f"{n} chordwise panels")),
     ("goland-flutter-span", "goland-flutter", "flutter", FLUTTER, elements(16, (8, 16, 32))),
@@ -109,6 +116,33 @@ STUDIES = [
      panels("chordwise_panels", 16, (8, 16, 32), lambda n: f"16 x {n} panels")),
     ("goland-flutter-wake", "goland-flutter", "flutter", FLUTTER,
      [(f"wake {w} chords", [("wake_chords = 20.0", f"wake_chords = {w}")]) for w in (10.0, 20.0, 40.0)]),
+    ("hale-flutter-span", "hale-flutter", "flutter", FLUTTER, [
+        (f"{a} + {b} elements", [("elements = 16", f"elements = {a}"), ("elements = 8", f"elements = {b}")])
+        for a, b in ((16, 8), (32, 16), (64, 32))]),
+    ("hale-flutter-chord", "hale-flutter", "flutter", FLUTTER,
+     panels("chordwise_panels", 4, (4, 8), lambda n: f"{n} chordwise panels")),
+    ("hale-turbulence-span", "hale-turbulence", "run", RMS_ROOT, [
+        (f"{a} + {b} elements", [("elements = 16", f"elements = {a}"), ("elements = 8", f"elements = {b}"),
+                                  ("=t_end_s", "20.0")])
+        for a, b in ((16, 8), (32, 16))]),
+    ("hale-turbulence-span-core", "hale-turbulence", "run", RMS_ROOT, [
+        (f"{a} + {b} elements, core 0.1", [("elements = 16", f"elements = {a}"), ("elements = 8", f"elements = {b}"),
+                                            ("=t_end_s", "20.0"),
+                                            ("max_rows = 100", "max_rows = 100\ncore_radius_panel_fraction = 0.1")])
+        for a, b in ((16, 8), (32, 16), (64, 32))]),
+    ("hale-turbulence-chord", "hale-turbulence", "run", RMS_ROOT,
+     [(f"{n} chordwise panels", [("chordwise_panels = 4", f"chordwise_panels = {n}"), ("=t_end_s", "20.0")])
+      for n in (4, 8)]),
+    ("hale-gust-wake", "hale-gust", "run", PEAK_UZ,
+     [(f"{n} wake rows", [("=max_rows", n)]) for n in (100, 200, 400)]),
+    ("goland-gust-wake", "goland-gust", "run", PEAK_UZ,
+     [("free wake, 8 x 16, dt = c/8", gust_mesh(8, None, wake="free")),
+      ("prescribed wake, 8 x 16, dt = c/8", gust_mesh(8, None))]),
+    ("goland-gust-span", "goland-gust", "run", PEAK_UZ,
+     [(f"8 x {n}, dt = c/8", [("elements = 16", f"elements = {n}"), *gust_mesh(8, None)])
+      for n in (8, 16, 32)]),
+    ("goland-gust-chord", "goland-gust", "run", PEAK_UZ,
+     [(f"{n} x 16, dt = c/{n}", gust_mesh(n, None)) for n in (8, 16, 32)]),
     ("goland-rigid-gust-wake", "goland-rigid-gust", "run", ("peak CL", PEAK_CL[1]),
      [("free wake, 8 x 16", gust_mesh(8, 16, wake="free")), ("prescribed wake, 8 x 16", gust_mesh(8, 16))]),
     ("goland-rigid-gust-chord", "goland-rigid-gust", "run", PEAK_CL,
@@ -126,29 +160,46 @@ def same(a, b):
 NOTES = """
 ## Reading the table
 
+- Graded lattices (`spanwise_spacing` "cosine" or "cosine-outer" on rigid wings, `spacing` of
+  the beam segments of the wings on beams) put their control points at the spacing's
+  mid-angles; their spanwise panels are then converged where uniform ones converge at first
+  order (`hale-trim-span` against `hale-trim-span-uniform`: 24 graded strips are where 192
+  uniform ones are).
 - The structures (`goland-beam`, `hale-beam`, `bend45`, `right-angle`) and the steady rigid
-  wings (`rect-ar8`, `rect-ar6-naca0012`) are within 2 % of their finest rows at the shipped
-  mesh; the spanwise panels of the steady wings converge at about first order, so their limits
-  lie somewhat below the finest rows (about +1.6 % for `rect-ar8` at its default).
-- `goland-rigid-gust`: with one chordwise panel per step the gust peak converges at first order
-  (8, 16, 32 panels: +7.3, +3.8, +1.9 % from the Richardson limit 0.003188 of those three), so
-  the shipped mesh is now 32 x 16 with the step c/32; 16 spanwise panels are another +1.0 %
-  (against 64, at 8 chordwise). A free and a prescribed wake give the same peak to 6 digits
-  (the gust is a 1e-3 perturbation of a wing at zero lift), so the example uses the prescribed
-  wake. Refining the step alone at 8 chordwise panels raises the peak (to 0.00365 at c/64), and
-  with two panels per step the peak stays at 0.00305-0.00307 from 16 to 64 chordwise panels,
-  4 % below the one-panel-per-step limit: the limit depends on the ratio of the wake panel
-  length to the bound panel length, a consistency question of the time discretisation
-  (shed-vortex position, dΓ/dt) that is not resolved here.
-- `hale`, `hale-gust`, `hale-stall`: refined in the spanwise panels of the trim only; the
-  default (24) is 5.9 % above 192 panels and is kept, because four times the spanwise panels
-  make the free-wake runs about 16 times slower. Not refined: chordwise panels (4 -> 8 at 192
-  spanwise: +0.46 %, `hale_trim_tip_rise_converges_with_panels`), beam elements, the step, the
-  wake length.
-- Not refined by this script: `goland-gust` (a coupled free-wake gust run) shares the
-  8-chordwise, one-panel-per-step lattice of the rigid gust case (+7.3 % on the rigid peak);
-  `goland-flutter` has its own mesh study in docs/validation.md (16 x 16 panels, shipped:
-  166.4 m/s, within 1 % of 32 x 16); `hale-flutter` and `hale-turbulence` are not studied.
+  wings (`rect-ar8`, `rect-ar6-naca0012`) are within 0.3 % of their finest rows at the shipped
+  mesh.
+- `hale`, `hale-gust`, `hale-stall` (the trim they start from, and `hale-turbulence`'s):
+  the trim tip rise at the shipped 16 + 8 elements and 4 chordwise panels is 1.5 % below 128 +
+  64 elements with 16 chordwise panels (`hale-trim-finest`); the elements and strips alone
+  converge at first order from 16 + 8 on (-1.0 % against 128 + 64, about -1.2 % against the
+  extrapolated limit 5.16 m), the chordwise panels alone give -0.6 %. The uniform strips the
+  cases had before sat 6.5 % above the finest row. The gust run's peak tip deflection is the
+  same to 6 digits with 100, 200 and 400 wake rows (`hale-gust-wake`), so the 100-row wake of
+  the HALE runs changes it by less than 1e-6.
+- `goland-flutter`: 16 graded strips are converged spanwise (8 or 32: within 0.07 %) and in
+  the wake length (10 or 40 chords: within 0.04 %); the 16 chordwise panels are 0.4 % below 32.
+  The mesh limit, about 171 m/s, is 3.5 % above the literature's 165 m/s (docs/validation.md:
+  uniform strips converge to it from below at first order, so uniform lattices of 16 to 32
+  strips give 165-168 m/s).
+- `goland-gust`: with one chordwise panel per step the peak tip deflection converges at first
+  order (8, 16, 32: about +2.4, +1.0, +0.4 % from the extrapolated limit 0.830 mm), so the case
+  has 16 chordwise panels and the step c/16; its 16 graded strips are converged (8 or 32:
+  within 0.04 %), and a free and a prescribed wake give the same peak to 6 digits.
+- `goland-rigid-gust`: with one chordwise panel per step the gust peak converges at first
+  order (8, 16, 32 panels: +7.3, +3.8, +2.0 % from the Richardson limit 0.003146 of those
+  three), so the shipped mesh is 32 x 16 with the step c/32, at the edge of the 2 %; its 16
+  graded spanwise panels are converged (8 or 32: within 0.02 %). A free and a prescribed wake
+  give the same peak to 6 digits (the gust is a 1e-3 perturbation of a wing at zero lift), so
+  the example uses the prescribed wake.
+- `hale-turbulence` (the RMS of the root bending moment over the first 20 s of the 60 s run):
+  TURB_NOTE
+- `hale-flutter`: HALE_FLUTTER_NOTE
+- Not rerun since the control points moved to the mid-angles (this file's git history has
+  them): the rigid Goland gust with the step refined alone (8 chordwise, c/8 to c/64: the peak
+  rises 6.7 %) and with two chordwise panels per step (16 to 64 panels: the peak stays within
+  0.6 %, about 4 % below the one-panel-per-step limit). The limit depends on the ratio of the
+  wake panel length to the bound panel length, a consistency question of the time
+  discretisation (shed-vortex position, dΓ/dt) that is not resolved.
 """
 
 
@@ -162,8 +213,13 @@ def run(nansi, command, text, tag):
         args += ["--out", os.path.join(OUT, tag), "--overwrite", "--quiet"]
     t0 = time.time()
     p = subprocess.run(args, capture_output=True, text=True)
-    if p.returncode != 0:
+    # A flutter sweep with failed speeds exits 1 and still reports the crossings it found.
+    if p.returncode != 0 and not (command == "flutter" and p.returncode == 1 and p.stdout.strip()):
         raise SystemExit(f"{tag}: {p.stderr.strip()}")
+    if command == "run":
+        # The run's summary.json holds more than --json prints (the turbulence statistics).
+        with open(os.path.join(OUT, tag, "summary.json")) as f:
+            return json.load(f), time.time() - t0
     return json.loads(p.stdout), time.time() - t0
 
 
@@ -180,6 +236,9 @@ def main():
             old = next((r for r in cache.get(study, []) if same(r.get("case"), text)), None)
             if old is None:
                 j, wall = run(nansi, command, text, f"{study}-{i}")
+                if headline(j) is None:
+                    print(f"{study}: {label}: no headline value ({wall:.1f} s), left out", flush=True)
+                    continue
                 old = {"value": headline(j), "wall_s": round(wall, 1), "case": text}
             rows.append({**old, "variant": label})
             print(f"{study}: {label}: {old['value']:.6g} ({old['wall_s']} s)", flush=True)

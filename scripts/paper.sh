@@ -70,7 +70,9 @@ if [ "$what" = table2 ] || [ "$what" = all ]; then
   $N trim "$OUT/hale_table2.toml" --json --out "$OUT/table2" --overwrite | tee "$OUT/table2.json"
 fi
 if [ "$what" = fig8 ] || [ "$what" = all ]; then
-  case_with cases/goland-gust.toml $UNIFORM > "$OUT/goland_gust_fig8.toml"
+  # The paper's lattice and step: 8 chordwise panels, U dt = c/8, free wake.
+  case_with cases/goland-gust.toml $UNIFORM chordwise_panels 8 dt_chords 0.125 steps 240 \
+    model '"free"' max_rows 240 > "$OUT/goland_gust_fig8.toml"
   $N run "$OUT/goland_gust_fig8.toml" --out "$OUT/fig8" --overwrite --json > "$OUT/fig8.json"
   figure "$OUT/fig8/plots/tip.png" "fig08_goland_gust_tip.png"
 fi

@@ -391,7 +391,7 @@ fn sigint_ends_a_run_cleanly() {
         &case,
         nansi::examples::example("goland-gust")
             .unwrap()
-            .replace("steps = 240", "steps = 100000"),
+            .replace("steps = 480", "steps = 100000"),
     )
     .unwrap();
     let out = dir.join("o");
@@ -440,7 +440,7 @@ fn run_histories_carry_root_and_station_loads() {
     let gust = dir.join("gust.toml");
     let text = nansi::examples::example("goland-gust")
         .unwrap()
-        .replace("steps = 240", "steps = 8")
+        .replace("steps = 480", "steps = 8")
         .replace("save_every = 10", "save_every = 4");
     std::fs::write(&gust, format!("{text}\n[output]\nstations_m = [3.048]\n")).unwrap();
     let out = dir.join("g");

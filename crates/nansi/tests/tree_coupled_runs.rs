@@ -53,9 +53,16 @@ fn hale_10_s_tree_equals_direct() {
     tree_against_direct(case, "hale 10 s");
 }
 
-/// `cases/goland-gust.toml`: the Goland wing in a 1 − cos gust, free wake, whole run.
+/// `cases/goland-gust.toml` on the paper's lattice and step (8 chordwise panels, c/8) with a
+/// free wake, whole run: the Goland wing in a 1 − cos gust.
 #[test]
 #[ignore = "about a minute in release mode; run by .ci/run"]
 fn goland_gust_tree_equals_direct() {
-    tree_against_direct(shipped("goland-gust"), "goland-gust");
+    let mut case = shipped("goland-gust");
+    case.set("aero.chordwise_panels", 8).unwrap();
+    case.set("dynamics.dt_chords", 0.125).unwrap();
+    case.set("dynamics.steps", 240).unwrap();
+    case.set("wake.model", "free").unwrap();
+    case.set("wake.max_rows", 240).unwrap();
+    tree_against_direct(case, "goland-gust");
 }
