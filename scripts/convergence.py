@@ -75,6 +75,8 @@ CL_STALL = ("steady CL (with stall)", lambda j: j["CL"])
 RISE = ("flexible trim tip rise [m]", lambda j: j["tip_rise_m"])
 PEAK_CL = ("peak CL (prescribed wake)", lambda j: j["CL_max"])
 FLUTTER = ("flutter speed [m/s]", lambda j: j["flutter_speed_m_s"])
+# hale-turbulence's core line: removed, the case has the default core (0.01).
+CORE_LINE = "core_radius_panel_fraction = 0.1   # of the graded tip strip (0.46 m): see the header\n"
 RMS_ROOT = ("RMS root bending (out of plane) over 20 s [N m]", lambda j: next(
     c["rms"] for c in j["turbulence"]["channels"] if c["name"] == "root_bending_oop_N_m"))
 
@@ -124,12 +126,11 @@ STUDIES = [
     ("hale-turbulence-span", "hale-turbulence", "run", RMS_ROOT, [
         (f"{a} + {b} elements", [("elements = 16", f"elements = {a}"), ("elements = 8", f"elements = {b}"),
                                   ("=t_end_s", "20.0")])
-        for a, b in ((16, 8), (32, 16))]),
-    ("hale-turbulence-span-core", "hale-turbulence", "run", RMS_ROOT, [
-        (f"{a} + {b} elements, core 0.1", [("elements = 16", f"elements = {a}"), ("elements = 8", f"elements = {b}"),
-                                            ("=t_end_s", "20.0"),
-                                            ("max_rows = 100", "max_rows = 100\ncore_radius_panel_fraction = 0.1")])
         for a, b in ((16, 8), (32, 16), (64, 32))]),
+    ("hale-turbulence-core", "hale-turbulence", "run", RMS_ROOT, [
+        (f"{a} + {b} elements, core 0.01", [("elements = 16", f"elements = {a}"), ("elements = 8", f"elements = {b}"),
+                                             ("=t_end_s", "20.0"), (CORE_LINE, "")])
+        for a, b in ((16, 8), (32, 16))]),
     ("hale-turbulence-chord", "hale-turbulence", "run", RMS_ROOT,
      [(f"{n} chordwise panels", [("chordwise_panels = 4", f"chordwise_panels = {n}"), ("=t_end_s", "20.0")])
       for n in (4, 8)]),
@@ -191,8 +192,12 @@ NOTES = """
   graded spanwise panels are converged (8 or 32: within 0.02 %). A free and a prescribed wake
   give the same peak to 6 digits (the gust is a 1e-3 perturbation of a wing at zero lift), so
   the example uses the prescribed wake.
-- `hale-turbulence` (the RMS of the root bending moment over the first 20 s of the 60 s run):
-  TURB_NOTE
+- `hale-turbulence` (the RMS of the root bending moment over the first 20 s of the 60 s run,
+  same seed): 16 + 8, 32 + 16 and 64 + 32 elements within 0.8 % of each other, 8 chordwise
+  panels -0.3 %. The case's vortex core is 0.1 of the shortest panel edge: with the default
+  0.01 (`hale-turbulence-core`) the core is 1 % of the graded tip strip, the RMS is 2.8 % higher
+  at 16 + 8 and still 1.5 % at 32 + 16, and the run at 64 + 32 fails at 3.8 s, the rolled-up tip
+  wake acting almost singularly under the turbulence.
 - `hale-flutter`: HALE_FLUTTER_NOTE
 - Not rerun since the control points moved to the mid-angles (this file's git history has
   them): the rigid Goland gust with the step refined alone (8 chordwise, c/8 to c/64: the peak
