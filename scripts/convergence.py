@@ -134,6 +134,10 @@ STUDIES = [
     ("hale-turbulence-chord", "hale-turbulence", "run", RMS_ROOT,
      [(f"{n} chordwise panels", [("chordwise_panels = 4", f"chordwise_panels = {n}"), ("=t_end_s", "20.0")])
       for n in (4, 8)]),
+    ("hale-wake", "hale", "run", PEAK_UZ,
+     [(f"{n} wake rows", [("=max_rows", n)]) for n in (100, 200, 400)]),
+    ("hale-turbulence-wake", "hale-turbulence", "run", RMS_ROOT,
+     [(f"{n} wake rows", [("=max_rows", n), ("=t_end_s", "20.0")]) for n in (100, 200, 400)]),
     ("hale-gust-wake", "hale-gust", "run", PEAK_UZ,
      [(f"{n} wake rows", [("=max_rows", n)]) for n in (100, 200, 400)]),
     ("goland-gust-wake", "goland-gust", "run", PEAK_UZ,

@@ -12,7 +12,9 @@ fn steady_cl(lattice: &Lattice, alpha: f64, params: &UvlmParams) -> SteadyResult
     solve_steady(lattice, params, &fs, &r, 50.0).unwrap()
 }
 
-/// Reference: data/rect_wing_CLalpha.csv, converged VLM column (nc = 16, ns = 120).
+/// Reference: data/rect_wing_CLalpha.csv, VLM column nc = 16, ns = 120 (uniform strips, computed
+/// here; a uniform lattice converges at first order spanwise, so this column lies about 0.6 %
+/// above the limit that cosine strips with mid-angle control points reach: AR 8, 4.580 /rad).
 #[test]
 fn steady_rectangular_wing_lift_slope_matches_converged_vlm() {
     // Columns: AR, VLM(nc=8,ns=60), VLM(nc=16,ns=120), ... (the header names contain commas).
@@ -30,7 +32,7 @@ fn steady_rectangular_wing_lift_slope_matches_converged_vlm() {
         );
         report(
             &format!("flat rectangular wing AR {ar}, steady CL_α, 12×72 panels"),
-            &format!("{reference:.4} /rad (converged VLM, rect_wing_CLalpha.csv)"),
+            &format!("{reference:.4} /rad (uniform 16 x 120 VLM, rect_wing_CLalpha.csv)"),
             &format!("{cla:.4}"),
             &format!("{:.2} %", 100.0 * err),
             "steady_rectangular_wing_lift_slope_matches_converged_vlm",
