@@ -15,10 +15,13 @@
 //! **Eigenvalues.** The in-vacuo modes about the deformed state (right eigenvectors `φ` of the
 //! pencil, left `ψ` by inverse iteration, `ψᵀ M φ = 1`), both members of each conjugate pair,
 //! are the basis: `x = Φ η` and `s η = (diag(s_j) − Ψᵀ B Q(s) Φ) η`. This nonlinear eigenproblem
-//! in `s` is solved by successive substitution (evaluate `Q` at the current `s`, take the
-//! eigenvalue of the small matrix whose shape correlates best with the mode followed), so the
-//! eigenvalue is exact for the discrete-time aerodynamics, damping included; there is no
-//! interpolation of generalised forces over reduced frequency.
+//! in `s` is solved by the secant method on the fixed point `s = λ(s)` (evaluate `Q` at the
+//! current `s`, take the eigenvalue `λ` of the small matrix that belongs to the mode followed),
+//! so the eigenvalue is exact for the discrete-time aerodynamics, damping included; there is no
+//! interpolation of generalised forces over reduced frequency. A track chooses its eigenvalue
+//! by beam shape at the first iterate only and then continues that branch `λ(s)` (modal
+//! coordinates, side of the real axis): the two real roots of an overdamped pair share one
+//! shape, and choosing anew at each iterate hopped between them.
 //!
 //! **Sweep.** At each speed: the static aeroelastic equilibrium at the fixed root angle
 //! (warm-started from the previous speed; its steady wake has the same length as the linear
@@ -506,6 +509,27 @@ enum Follow<'a> {
     /// of `.1` (modes held by other tracks) has taken the eigenvalue that correlates best with
     /// it.
     Track(&'a [c64], &'a [Vec<c64>]),
+    /// The one whose modal coordinates correlate best with `.0`, the previous iterate's (the
+    /// same branch `λ(s)`, continued), on the same side of the real axis (`.1`: upper, see
+    /// [`NEARLY_REAL`]), among those that the shapes `.2` leave (as in `Track`).
+    Branch(&'a [c64], bool, &'a [Vec<c64>]),
+}
+
+/// Beam shapes whose MAC with a track's shape is within this of the best candidate's count as
+/// the track's shape (the roots of an overdamped pair differ by ~1e-2 at most).
+const SAME_SHAPE: f64 = 0.05;
+
+/// Eigenvalues below the real axis by less than this fraction of their decay rate (damping
+/// ratio above 0.97) count as real roots, not as the conjugate member of a pair.
+const NEARLY_REAL: f64 = 0.25;
+
+/// An eigenvalue of the reduced matrix with its beam shape and modal coordinates.
+struct Picked {
+    eigenvalue: c64,
+    shape: Vec<c64>,
+    eta: Vec<c64>,
+    /// In the upper half plane or nearly real ([`NEARLY_REAL`]).
+    upper: bool,
 }
 
 /// The eigenvalue of the reduced matrix at `s` that belongs to the mode followed, with its beam
@@ -516,7 +540,7 @@ fn pick_eigenvalue(
     prepared: (Option<&PreparedMotions>, &[Vec<c64>]),
     s: c64,
     follow: Follow,
-) -> Result<(c64, Vec<c64>)> {
+) -> Result<Picked> {
     let r = basis.reduced_prepared(lin, prepared.0, prepared.1, s)?;
     let eig = r
         .eigen()
@@ -524,60 +548,97 @@ fn pick_eigenvalue(
     let (ev, vecs) = (eig.S(), eig.U());
     let nb = basis.eigenvalues.len();
     let scale = s.norm().max(1.0);
-    // One member of each conjugate pair: the upper half plane (and the real axis), then the
-    // lower half for a track that finds none left there (an overdamped pair splits into two
-    // nearly real eigenvalues, and at complex s one of them may lie just below the axis).
-    let upper = |j: &usize| ev[*j].im >= -1e-9 * scale;
+    // One member of each conjugate pair: the upper half plane and the nearly real ones (an
+    // overdamped pair splits into two real roots, and at complex s either may lie just below
+    // the axis), then the rest of the lower half for a track that finds none left there.
+    let upper = |j: &usize| ev[*j].im >= -(1e-9 * scale).max(NEARLY_REAL * ev[*j].re.abs());
     let mut order: Vec<usize> = (0..nb).filter(upper).collect();
     let first_lower = order.len();
     order.extend((0..nb).filter(|j| !upper(j)));
-    let mut candidates: Vec<(c64, Vec<c64>)> = order
+    let mut candidates: Vec<(c64, Vec<c64>, Vec<c64>)> = order
         .iter()
         .map(|&j| {
             let eta: Vec<c64> = (0..nb).map(|i| vecs[(i, j)]).collect();
-            (ev[j], basis.shape(&eta, lin.beam_nodes))
+            (ev[j], basis.shape(&eta, lin.beam_nodes), eta)
         })
         .collect();
+    let all = candidates.len();
+    // The candidates that the shapes of other tracks (and their conjugates) take.
+    let claims = |claimed: &[Vec<c64>]| {
+        let mut taken = vec![false; all];
+        let conjugates: Vec<Vec<c64>> = claimed
+            .iter()
+            .map(|c| c.iter().map(|x| x.conj()).collect())
+            .collect();
+        for (c, range) in claimed
+            .iter()
+            .map(|c| (c, 0..first_lower))
+            .chain(conjugates.iter().map(|c| (c, 0..all)))
+        {
+            let best = range
+                .filter(|&k| !taken[k])
+                .max_by(|&a, &b| mac(&candidates[a].1, c).total_cmp(&mac(&candidates[b].1, c)));
+            if let Some(k) = best {
+                taken[k] = true;
+            }
+        }
+        taken
+    };
     let chosen = match follow {
         Follow::Nearest => (0..first_lower).min_by(|&a, &b| {
             (candidates[a].0 - s)
                 .norm()
                 .total_cmp(&(candidates[b].0 - s).norm())
         }),
-        Follow::Track(prev, claimed) => {
-            let mut taken = vec![false; candidates.len()];
-            let conjugates: Vec<Vec<c64>> = claimed
-                .iter()
-                .map(|c| c.iter().map(|x| x.conj()).collect())
-                .collect();
-            let all = candidates.len();
-            for (c, range) in claimed
-                .iter()
-                .map(|c| (c, 0..first_lower))
-                .chain(conjugates.iter().map(|c| (c, 0..all)))
-            {
-                let best = range
-                    .filter(|&k| !taken[k])
-                    .max_by(|&a, &b| mac(&candidates[a].1, c).total_cmp(&mac(&candidates[b].1, c)));
-                if let Some(k) = best {
-                    taken[k] = true;
-                }
-            }
+        Follow::Branch(eta, upper, claimed) => {
+            // The two members of a strongly damped pair lie close together, and their modal
+            // coordinates correlate alike: the side of the axis tells them apart.
+            let taken = claims(claimed);
             let best_of = |range: std::ops::Range<usize>| {
-                range
-                    .filter(|k| !taken[*k])
-                    .map(|k| {
-                        let (lam, shape) = &candidates[k];
-                        (mac(shape, prev) - 1e-6 * (*lam - s).norm() / scale, k)
-                    })
-                    .max_by(|a, b| a.0.total_cmp(&b.0))
-                    .map(|b| b.1)
+                range.filter(|k| !taken[*k]).max_by(|&a, &b| {
+                    mac(&candidates[a].2, eta).total_cmp(&mac(&candidates[b].2, eta))
+                })
             };
-            best_of(0..first_lower).or_else(|| best_of(first_lower..candidates.len()))
+            let (same, other) = if upper {
+                (0..first_lower, first_lower..all)
+            } else {
+                (first_lower..all, 0..first_lower)
+            };
+            best_of(same).or_else(|| best_of(other))
+        }
+        Follow::Track(prev, claimed) => {
+            let taken = claims(claimed);
+            // Among the candidates of the track's shape (within SAME_SHAPE of the best MAC),
+            // the one nearest to the iterate: of the two real roots of an overdamped pair, which
+            // share the pair's shape, the one the track continues from.
+            let best_of = |range: std::ops::Range<usize>| {
+                let fits: Vec<(f64, usize)> = range
+                    .filter(|k| !taken[*k])
+                    .map(|k| (mac(&candidates[k].1, prev), k))
+                    .collect();
+                let top = fits.iter().map(|f| f.0).fold(f64::NEG_INFINITY, f64::max);
+                fits.into_iter()
+                    .filter(|f| f.0 >= top - SAME_SHAPE)
+                    .min_by(|a, b| {
+                        (candidates[a.1].0 - s)
+                            .norm()
+                            .total_cmp(&(candidates[b.1].0 - s).norm())
+                    })
+                    .map(|f| f.1)
+            };
+            best_of(0..first_lower).or_else(|| best_of(first_lower..all))
         }
     };
     chosen
-        .map(|k| candidates.swap_remove(k))
+        .map(|k| {
+            let (eigenvalue, shape, eta) = candidates.swap_remove(k);
+            Picked {
+                eigenvalue,
+                shape,
+                eta,
+                upper: k < first_lower,
+            }
+        })
         .ok_or_else(|| AeroelasticError::invalid("flutter", "no eigenvalue left for the mode"))
 }
 
@@ -663,8 +724,24 @@ fn solve_prepared(
     let (mut s0, mut f0) = (guess, ZERO);
     let mut s = guess;
     let mut residual = f64::INFINITY;
+    // A track chooses its eigenvalue by shape at the first iterate; the later ones continue
+    // that branch. Choosing anew at each iterate can hop between branches of similar beam shape
+    // (the two real roots of an overdamped pair, a mode and the one it veers from), and the
+    // secant steps between two branches never settle.
+    let mut branch: Option<(Vec<c64>, bool)> = None;
     for it in 1..=max_iterations {
-        let (lam, mut shape) = pick_eigenvalue(lin, basis, prepared, s, follow)?;
+        // Nearest to the iterate is continuous by itself.
+        let how = match (follow, &branch) {
+            (Follow::Track(_, claimed), Some((eta, upper))) => Follow::Branch(eta, *upper, claimed),
+            _ => follow,
+        };
+        let Picked {
+            eigenvalue: lam,
+            mut shape,
+            eta,
+            upper,
+        } = pick_eigenvalue(lin, basis, prepared, s, how)?;
+        branch = Some((eta, upper));
         let f = lam - s;
         residual = f.norm() / lam.norm().max(1.0);
         if residual <= tolerance {

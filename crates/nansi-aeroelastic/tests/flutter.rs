@@ -361,29 +361,82 @@ fn hale_tracks_merged_onto_one_eigenvalue() {
     }
 }
 
+/// Regression: on the HALE wing at 4° the coupled eigenvalue iteration did not converge at
+/// 12 m/s in a sweep from 6 m/s, nor at any speed from 12 to 16 m/s where the sweep starts.
+/// The first bending mode is overdamped there (its pair splits into two real roots, both of the
+/// bending shape) and the torsion-like pairs are strongly damped (their two members close
+/// together): choosing the eigenvalue anew by shape at every iterate hopped between the two
+/// roots, or between the two members, and the secant steps never settled. A track now chooses by
+/// shape once and continues that branch.
+#[test]
+fn hale_overdamped_bending_hopped_between_roots() {
+    let model = hale(16, 8, 4, 1, 1);
+    let base = FlutterSettings {
+        alpha_rad: 4f64.to_radians(),
+        modes: 4,
+        wake_chords: 10.0,
+        ..Default::default()
+    };
+    let mut runs: Vec<Vec<f64>> = (12..=16).map(|v| vec![v as f64]).collect();
+    runs.push(vec![10.0, 11.0, 12.0, 13.0]);
+    for speeds in runs {
+        let settings = FlutterSettings {
+            speeds_m_s: speeds.clone(),
+            ..base.clone()
+        };
+        let r = flutter_sweep(&model, &settings).unwrap();
+        assert!(r.failures.is_empty(), "{speeds:?}: {:?}", r.failures);
+        for (k, v) in speeds.iter().enumerate() {
+            let ev: Vec<c64> = r
+                .modes
+                .iter()
+                .map(|m| {
+                    let [re, im] = m.eigenvalue[k].unwrap();
+                    c64::new(re, im)
+                })
+                .collect();
+            println!("{v} m/s: {ev:?}");
+            // One track holds the slow real root of the overdamped bending pair.
+            assert!(
+                ev.iter()
+                    .any(|e| e.re < 0.0 && e.im.abs() <= 1e-9 * e.norm()),
+                "{ev:?}"
+            );
+            for a in 0..ev.len() {
+                for b in a + 1..ev.len() {
+                    let gap = (ev[a] - ev[b]).norm() / ev[a].norm().max(ev[b].norm());
+                    assert!(gap > 1e-6, "tracks {a} and {b} on one eigenvalue: {ev:?}");
+                }
+            }
+        }
+    }
+}
+
 /// A trimmed sweep is about the flexible trim at each speed: its eigenvalues are those of a
 /// fixed-angle sweep at the trim angle of that speed (HALE wing, gravity, 1 g), not those at the
-/// fixed angle the settings name (0°, ignored).
+/// fixed angle the settings name (0°, ignored). Each speed is a sweep of its own on both sides:
+/// a track continued from another speed may land on another of the eigenvalues than one that
+/// starts from the in-vacuo modes.
 #[test]
 fn trimmed_sweep_linearises_about_the_trim_of_each_speed() {
     let model = hale(8, 4, 4, 1, 1);
     let base = FlutterSettings {
-        speeds_m_s: vec![20.0, 25.0],
         modes: 3,
         wake_chords: 10.0,
         ..Default::default()
     };
     let ts = TrimSettings::default();
-    let trimmed = flutter_sweep(
-        &model,
-        &FlutterSettings {
-            trim: Some(ts),
-            ..base.clone()
-        },
-    )
-    .unwrap();
-    assert!(trimmed.failures.is_empty(), "{:?}", trimmed.failures);
-    for (k, &v) in base.speeds_m_s.iter().enumerate() {
+    for v in [20.0, 25.0] {
+        let trimmed = flutter_sweep(
+            &model,
+            &FlutterSettings {
+                speeds_m_s: vec![v],
+                trim: Some(ts),
+                ..base.clone()
+            },
+        )
+        .unwrap();
+        assert!(trimmed.failures.is_empty(), "{:?}", trimmed.failures);
         let wake = StaticAeroSettings {
             wake_length_m: Some(10.0 * HALE_CHORD),
             ..ts.statics
@@ -408,7 +461,7 @@ fn trimmed_sweep_linearises_about_the_trim_of_each_speed() {
         .unwrap();
         println!("{v} m/s: trim at {:.4}°", t.alpha_trim_deg);
         for j in 0..base.modes {
-            let [a, b] = trimmed.modes[j].eigenvalue[k].unwrap();
+            let [a, b] = trimmed.modes[j].eigenvalue[0].unwrap();
             let [c, d] = fixed.modes[j].eigenvalue[0].unwrap();
             let (ours, at_trim) = (c64::new(a, b), c64::new(c, d));
             println!("  mode {j}: trimmed {ours}, fixed at the trim angle {at_trim}");
