@@ -70,6 +70,15 @@ fn cases() -> String {
         "hale-12x4-4deg",
         &flutter_sweep(&hale(8, 4, 4, 1, 1), &s).unwrap(),
     );
+    // The shipped hale-flutter.toml's lattice (graded outer strips), three speeds of its sweep.
+    let s = FlutterSettings {
+        speeds_m_s: vec![11.0, 13.0, 15.0],
+        ..s
+    };
+    out += &lines(
+        "hale-graded-24x4-4deg",
+        &flutter_sweep(&hale_graded(16, 8, 4, 1), &s).unwrap(),
+    );
     out
 }
 

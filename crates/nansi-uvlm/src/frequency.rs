@@ -119,7 +119,16 @@ pub struct FrequencyUvlm {
     /// `[(t R + r − 1)(ns + 1) + j]` (only when Γ₀ ≠ 0): the wake-motion part of the geometric
     /// terms, contracted with `z^{−r}` per `s`.
     wake_jac: Arc<Vec<[f64; 9]>>,
+    /// Steady velocity at each target (as `wake_jac`) induced by the net segments that lie in
+    /// the wake alone, and its gradient (row-major 3 × 3) in the target's position (only when
+    /// Γ₀ ≠ 0): those segments do not move with the surface, so the surface's geometric terms
+    /// need only the target's motion through them (the velocity depends on `x − a`, `x − b`,
+    /// hence `∂v/∂x = −(∂v/∂a + ∂v/∂b)`, summed while `wake_jac` is built).
+    wake_only: Arc<Vec<Tabulated>>,
 }
+
+/// A velocity \[m/s\] and its gradient \[1/s\] (row-major 3 × 3) at one point.
+type Tabulated = (V3, [f64; 9]);
 
 /// Harmonic surface motions with the parts of their response that do not depend on `s`
 /// ([`FrequencyUvlm::prepare`]), for repeated evaluation at several `s`.
@@ -128,8 +137,9 @@ pub struct PreparedMotions {
     motions: Vec<SurfaceMotion>,
     /// Geometric terms of the surface motion with the wake held (boundary condition, forces).
     surface: Vec<(Vec<c64>, Vec<C3>)>,
-    /// Trailing-edge ring-node displacement amplitudes of each motion.
-    dte: Vec<Vec<C3>>,
+    /// `Σ_j ∂v_t/∂x_w(r, j) δx_TE,j` of each motion, `[t R + r − 1]`: the wake-motion part of
+    /// the geometric terms before its `z^{−r}` weights (empty when Γ₀ = 0).
+    wake_motion: Vec<Vec<C3>>,
 }
 
 fn ring_segs<P: Copy>(n: [P; 4]) -> [(P, P); 4] {
@@ -311,10 +321,11 @@ impl FrequencyUvlm {
             mid_wake: Arc::default(),
             mid_v0: Vec::new(),
             wake_jac: Arc::default(),
+            wake_only: Arc::default(),
         };
         let nodes: Vec<[f64; 3]> = out.nodes0.clone();
         let wake: Vec<[f64; 3]> = out.all_nodes0[nr..].to_vec();
-        let (_, f0, v0) = out.steady_terms::<f64>(&nodes, &wake);
+        let (_, f0, v0) = out.steady_terms::<f64>(&nodes, &wake, false);
         out.forces0 = f0;
         out.mid_v0 = v0;
         if out.gamma0.iter().any(|g| *g != 0.0) {
@@ -344,51 +355,61 @@ impl FrequencyUvlm {
                 .copied()
                 .collect();
             let per = wake_rows * (ns + 1);
-            out.wake_jac = Arc::new(
-                targets
-                    .par_iter()
-                    .flat_map_iter(|&x| {
-                        let mut jac = vec![[0.0; 9]; per];
-                        let xd = x.map(Dual64::from);
-                        for g in &segs {
-                            let (mut a, mut b) = (all[g.a], all[g.b]);
-                            if g.mirror {
-                                a[1] = -a[1];
-                                b[1] = -b[1];
+            let (jacs, only): (Vec<Vec<[f64; 9]>>, Vec<Tabulated>) = targets
+                .par_iter()
+                .map(|&x| {
+                    let mut jac = vec![[0.0; 9]; per];
+                    let (mut v_only, mut grad_only) = ([0.0; 3], [0.0; 9]);
+                    let xd = x.map(Dual64::from);
+                    for g in &segs {
+                        let (mut a, mut b) = (all[g.a], all[g.b]);
+                        if g.mirror {
+                            a[1] = -a[1];
+                            b[1] = -b[1];
+                        }
+                        let only = g.a >= nr && g.b >= nr;
+                        for (end, node) in [(0, g.a), (1, g.b)] {
+                            if node < nr {
+                                continue;
                             }
-                            for (end, node) in [(0, g.a), (1, g.b)] {
-                                if node < nr {
-                                    continue;
+                            for col in 0..3 {
+                                let seed = |p: V3, e: usize| -> [Dual64; 3] {
+                                    std::array::from_fn(|c| {
+                                        Dual64::new(
+                                            p[c],
+                                            if e == end && c == col { 1.0 } else { 0.0 },
+                                        )
+                                    })
+                                };
+                                let v = g_segment_velocity(
+                                    xd,
+                                    seed(a, 0),
+                                    seed(b, 1),
+                                    g.gamma,
+                                    core,
+                                    rc,
+                                );
+                                // A mirrored endpoint moves with y reversed.
+                                let sg = if g.mirror && col == 1 { -1.0 } else { 1.0 };
+                                for row in 0..3 {
+                                    jac[node - nr][3 * row + col] += sg * v[row].eps;
+                                    if only {
+                                        grad_only[3 * row + col] -= v[row].eps;
+                                    }
                                 }
-                                for col in 0..3 {
-                                    let seed = |p: V3, e: usize| -> [Dual64; 3] {
-                                        std::array::from_fn(|c| {
-                                            Dual64::new(
-                                                p[c],
-                                                if e == end && c == col { 1.0 } else { 0.0 },
-                                            )
-                                        })
-                                    };
-                                    let v = g_segment_velocity(
-                                        xd,
-                                        seed(a, 0),
-                                        seed(b, 1),
-                                        g.gamma,
-                                        core,
-                                        rc,
-                                    );
-                                    // A mirrored endpoint moves with y reversed.
-                                    let sg = if g.mirror && col == 1 { -1.0 } else { 1.0 };
-                                    for row in 0..3 {
-                                        jac[node - nr][3 * row + col] += sg * v[row].eps;
+                                if only && end == 0 && col == 0 {
+                                    for (o, vr) in v_only.iter_mut().zip(&v) {
+                                        *o += vr.re;
                                     }
                                 }
                             }
                         }
-                        jac
-                    })
-                    .collect(),
-            );
+                    }
+                    (jac, (v_only, grad_only))
+                })
+                .unzip();
+            out.wake_jac = Arc::new(jacs.into_iter().flatten().collect());
+            out.wake_only = Arc::new(only);
         }
         Ok(out)
     }
@@ -418,6 +439,16 @@ impl FrequencyUvlm {
         out.net_segments.iter_mut().for_each(|g| g.gamma *= k);
         out.forces0.iter_mut().for_each(|f| *f = scale(*f, k * k));
         out.mid_v0.iter_mut().for_each(|v| *v = scale(*v, k));
+        // Both tables are linear in Γ₀.
+        if !self.wake_jac.is_empty() {
+            out.wake_jac = Arc::new(self.wake_jac.iter().map(|j| j.map(|x| x * k)).collect());
+            out.wake_only = Arc::new(
+                self.wake_only
+                    .iter()
+                    .map(|(v, g)| (scale(*v, k), g.map(|x| x * k)))
+                    .collect(),
+            );
+        }
         Some(out)
     }
 
@@ -460,11 +491,14 @@ impl FrequencyUvlm {
     /// Boundary-condition normal velocity `(V∞ + v_ind)·n` at each control point, the steady
     /// Kutta–Joukowski panel forces and the velocities at the load-segment midpoints, all at
     /// fixed Γ₀, as functions of the lattice nodes and the wake node rows 1..=R. Generic over
-    /// the scalar so that dual numbers give its exact directional derivative.
+    /// the scalar so that dual numbers give its exact directional derivative. With `held_wake`
+    /// the wake nodes do not move and the segments that lie in the wake alone enter through
+    /// their tabulated velocity and gradient at each target (`wake_only`).
     fn steady_terms<T: DualNum<Primitive = f64> + Copy>(
         &self,
         nodes: &[[T; 3]],
         wake: &[[T; 3]],
+        held_wake: bool,
     ) -> (Vec<T>, Vec<[T; 3]>, Vec<[T; 3]>) {
         let (nc, ns) = (self.nc, self.ns);
         let at = |i: usize, j: usize| nodes[i * (ns + 1) + j];
@@ -480,9 +514,24 @@ impl FrequencyUvlm {
         }
         all.extend_from_slice(wake);
         let fs = self.freestream.map(T::from);
-        let induced = |x: [T; 3]| {
+        let nr = (nc + 1) * (ns + 1);
+        let tabulated = held_wake && !self.wake_only.is_empty();
+        let induced = |t: usize, x: [T; 3]| {
             let mut v = fs;
+            if tabulated {
+                let (v0, g) = &self.wake_only[t];
+                let dx: [T; 3] = std::array::from_fn(|c| x[c] - T::from(x[c].re()));
+                for (row, vr) in v.iter_mut().enumerate() {
+                    *vr += T::from(v0[row])
+                        + dx[0] * g[3 * row]
+                        + dx[1] * g[3 * row + 1]
+                        + dx[2] * g[3 * row + 2];
+                }
+            }
             for s in &self.net_segments {
+                if tabulated && s.a >= nr && s.b >= nr {
+                    continue;
+                }
                 let (mut a, mut b) = (all[s.a], all[s.b]);
                 if s.mirror {
                     a[1] = -a[1];
@@ -510,14 +559,14 @@ impl FrequencyUvlm {
                     g_sub(at(i, j + 1), at(i + 1, j)),
                 );
                 let n = g_scale_t(c, g_dot(c, c).sqrt().recip());
-                bc.push(g_dot(induced(cp), n));
+                bc.push(g_dot(induced(i * ns + j, cp), n));
             }
         }
         let mut force = vec![[T::from(0.0); 3]; m];
         let mut vmid = Vec::with_capacity(self.load_segments.len());
-        for s in &self.load_segments {
+        for (q, s) in self.load_segments.iter().enumerate() {
             let (a, b) = (all[s.a], all[s.b]);
-            let v = induced(g_lerp(a, b, 0.5));
+            let v = induced(m + q, g_lerp(a, b, 0.5));
             vmid.push(v);
             let net: f64 = s.net.iter().map(|(k, c)| c * self.gamma0[*k]).sum();
             if net == 0.0 {
@@ -547,7 +596,7 @@ impl FrequencyUvlm {
                 .zip(dx)
                 .map(|(x, d)| std::array::from_fn(|c| Dual64::new(x[c], pick(d[c]))))
                 .collect();
-            self.steady_terms::<Dual64>(&nodes, &wake)
+            self.steady_terms::<Dual64>(&nodes, &wake, true)
         };
         let (bre, fre, _) = part(|c| c.re);
         let (bim, fim, _) = part(|c| c.im);
@@ -569,31 +618,15 @@ impl FrequencyUvlm {
         if self.wake_jac.is_empty() {
             return;
         }
-        let (ns, m, rows) = (self.ns, self.nc * self.ns, self.rows);
-        let nt = m + self.load_segments.len();
-        // M_t,j(z) = Σ_r z^{−r} ∂v_t/∂x_w(r, j), then δv_t = Σ_j M_t,j δx_TE,j per motion.
+        let (m, rows) = (self.nc * self.ns, self.rows);
         let zs: Vec<c64> = (1..=rows).map(|r| z_inv.powi(r as i32)).collect();
-        let mz: Vec<[c64; 9]> = (0..nt * (ns + 1))
-            .into_par_iter()
-            .map(|q| {
-                let (t, j) = (q / (ns + 1), q % (ns + 1));
-                let mut acc = [c64::new(0.0, 0.0); 9];
-                for (r, z) in zs.iter().enumerate() {
-                    let jac = &self.wake_jac[(t * rows + r) * (ns + 1) + j];
-                    for (a, x) in acc.iter_mut().zip(jac) {
-                        *a += z * *x;
-                    }
-                }
-                acc
-            })
-            .collect();
-        for (dte, (bc, force)) in p.dte.iter().zip(out.iter_mut()) {
+        for (wm, (bc, force)) in p.wake_motion.iter().zip(out.iter_mut()) {
+            // δv_t = Σ_r z^{−r} Σ_j ∂v_t/∂x_w(r, j) δx_TE,j, the inner sum prepared.
             let dv = |t: usize| -> C3 {
                 let mut v = [c64::new(0.0, 0.0); 3];
-                for (j, d) in dte.iter().enumerate() {
-                    let mm = &mz[t * (ns + 1) + j];
-                    for (row, vr) in v.iter_mut().enumerate() {
-                        *vr += mm[3 * row] * d[0] + mm[3 * row + 1] * d[1] + mm[3 * row + 2] * d[2];
+                for (z, w) in zs.iter().zip(&wm[t * rows..(t + 1) * rows]) {
+                    for c in 0..3 {
+                        v[c] += z * w[c];
                     }
                 }
                 v
@@ -662,14 +695,33 @@ impl FrequencyUvlm {
             };
             surface.push(term);
         }
-        let dte = motions
+        let (rows, nt) = (self.rows, nc * ns + self.load_segments.len());
+        let wake_motion = motions
             .iter()
             .map(|mo| {
+                if self.wake_jac.is_empty() {
+                    return Vec::new();
+                }
                 let dx = &mo.displacement;
-                (0..=ns)
+                let dte: Vec<C3> = (0..=ns)
                     .map(|j| {
                         let (a, b) = (dx[nc * (ns + 1) + j], dx[(nc - 1) * (ns + 1) + j]);
                         std::array::from_fn(|c| a[c] * 1.25 - b[c] * 0.25)
+                    })
+                    .collect();
+                (0..nt * rows)
+                    .into_par_iter()
+                    .map(|tr| {
+                        let jac = &self.wake_jac[tr * (ns + 1)..(tr + 1) * (ns + 1)];
+                        let mut v = [c64::new(0.0, 0.0); 3];
+                        for (mm, d) in jac.iter().zip(&dte) {
+                            for (row, vr) in v.iter_mut().enumerate() {
+                                *vr += d[0] * mm[3 * row]
+                                    + d[1] * mm[3 * row + 1]
+                                    + d[2] * mm[3 * row + 2];
+                            }
+                        }
+                        v
                     })
                     .collect()
             })
@@ -677,7 +729,7 @@ impl FrequencyUvlm {
         Ok(PreparedMotions {
             motions,
             surface,
-            dte,
+            wake_motion,
         })
     }
 

@@ -69,6 +69,33 @@ pub fn hale_uvlm(max_wake_rows: usize) -> UvlmParams {
     }
 }
 
+/// [`hale`] on the lattice of cases/hale-flutter.toml: the outer segment's elements, and the
+/// strips on them, cosine-spaced (clustered at the kink and the tip), control points at the
+/// mid-angles; one panel per element.
+pub fn hale_graded(n_inner: usize, n_outer: usize, nc: usize, rows: usize) -> AeroelasticModel {
+    let mut beam = hale_beam(n_inner, n_outer, 1.0);
+    let outer = Segment {
+        edges: Some(Spacing::Cosine.fractions(n_outer)),
+        ..Segment::straight(
+            12.192,
+            direction_from_angles(0.0, 10f64.to_radians()),
+            n_outer,
+            0,
+        )
+    };
+    let inner = Segment::straight(24.384, Vector3::y(), n_inner, 0);
+    beam.mesh = Mesh::new(Vector3::zeros(), &[inner, outer], 1).unwrap();
+    let mut w = WingSpec::constant(HALE_CHORD, 0.25, nc);
+    w.control_fractions = Some(
+        Spacing::Uniform
+            .control_fractions(n_inner)
+            .into_iter()
+            .chain(Spacing::Cosine.control_fractions(n_outer))
+            .collect(),
+    );
+    AeroelasticModel::new(beam, w, hale_uvlm(rows)).unwrap()
+}
+
 /// HALE coupled model with `nc` chordwise panels and `ppe` spanwise panels per element.
 pub fn hale(
     n_inner: usize,
