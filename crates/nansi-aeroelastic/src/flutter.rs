@@ -503,8 +503,9 @@ impl CoupledMode {
 /// Which eigenvalue of the reduced matrix a coupled solve follows.
 #[derive(Clone, Copy)]
 enum Follow<'a> {
-    /// The one nearest to the current iterate.
-    Nearest,
+    /// The one nearest to the current iterate, among those that the shapes `.0` leave (as in
+    /// `Track`).
+    Nearest(&'a [Vec<c64>]),
     /// The one whose shape correlates best with `.0` (the track's last shape), once each shape
     /// of `.1` (modes held by other tracks) has taken the eigenvalue that correlates best with
     /// it.
@@ -585,11 +586,14 @@ fn pick_eigenvalue(
         taken
     };
     let chosen = match follow {
-        Follow::Nearest => (0..first_lower).min_by(|&a, &b| {
-            (candidates[a].0 - s)
-                .norm()
-                .total_cmp(&(candidates[b].0 - s).norm())
-        }),
+        Follow::Nearest(claimed) => {
+            let taken = claims(claimed);
+            (0..first_lower).filter(|k| !taken[*k]).min_by(|&a, &b| {
+                (candidates[a].0 - s)
+                    .norm()
+                    .total_cmp(&(candidates[b].0 - s).norm())
+            })
+        }
         Follow::Branch(eta, upper, claimed) => {
             // The two members of a strongly damped pair lie close together, and their modal
             // coordinates correlate alike: the side of the axis tells them apart.
@@ -669,7 +673,16 @@ fn one_to_one(
             .collect();
         modes[loser] = solve(loser, Follow::Track(&tracks[loser], &claimed))?;
     }
-    Ok(())
+    let left = (0..modes.len())
+        .flat_map(|a| (a + 1..modes.len()).map(move |b| (a, b)))
+        .find(|&(a, b)| same(&modes[a], &modes[b]));
+    match left {
+        Some((a, b)) => Err(AeroelasticError::invalid(
+            "flutter.modes",
+            format!("tracks {a} and {b} stay on one eigenvalue"),
+        )),
+        None => Ok(()),
+    }
 }
 
 /// Solves the coupled eigenproblem for the mode that starts at `guess` \[1/s\] and whose shape
@@ -691,7 +704,7 @@ pub fn solve_mode(
         tolerance,
         max_iterations,
     };
-    let follow = previous.map_or(Follow::Nearest, |p| Follow::Track(p, &[]));
+    let follow = previous.map_or(Follow::Nearest(&[]), |p| Follow::Track(p, &[]));
     solve_prepared(
         lin,
         basis,
@@ -711,6 +724,37 @@ struct Iteration {
 
 /// [`solve_mode`] with the basis motions already prepared (shared by the modes of a speed).
 fn solve_prepared(
+    lin: &CoupledLinearisation,
+    basis: &ModalBasis,
+    prepared: (Option<&PreparedMotions>, &[Vec<c64>]),
+    guess: c64,
+    follow: Follow,
+    iteration: Iteration,
+) -> Result<CoupledMode> {
+    let first = secant(lin, basis, prepared, guess, follow, iteration);
+    match first {
+        // The track's shape can point at the first iterate to a far, strongly damped eigenvalue
+        // where the far wake rows' weights `e^(−s r Δt)` explode, and the iteration never comes
+        // back: the eigenvalue nearest to the previous one instead (continuation in speed),
+        // among those the other tracks leave.
+        Err(_) => match follow {
+            Follow::Track(_, claimed) => secant(
+                lin,
+                basis,
+                prepared,
+                guess,
+                Follow::Nearest(claimed),
+                iteration,
+            )
+            .or(first),
+            _ => first,
+        },
+        r => r,
+    }
+}
+
+/// The secant iteration of [`solve_prepared`].
+fn secant(
     lin: &CoupledLinearisation,
     basis: &ModalBasis,
     prepared: (Option<&PreparedMotions>, &[Vec<c64>]),
@@ -1059,7 +1103,7 @@ impl Sweep<'_> {
             .map(|j| match prev {
                 Some(p) if only.is_some_and(|o| o != j) => Ok(p.modes[j].clone()),
                 Some(p) => solve(j, Follow::Track(&p.modes[j].shape, &[])),
-                None => solve(j, Follow::Nearest),
+                None => solve(j, Follow::Nearest(&[])),
             })
             .collect::<Result<Vec<_>>>()?;
         if only.is_none() {

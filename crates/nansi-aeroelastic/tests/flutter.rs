@@ -412,6 +412,24 @@ fn hale_overdamped_bending_hopped_between_roots() {
     }
 }
 
+/// Regression: on the HALE wing at 4° (uniform strips, gravity along −z of the wing, as Fig. 10
+/// of docs/paper.md) the track of a strongly damped mode chose at 9 m/s, at its first iterate,
+/// an eigenvalue far in the left half plane (Re s ≈ −23 1/s), where the far wake rows' weights
+/// `e^(−s r Δt)` explode, and the iteration never came back. It now falls back to the
+/// eigenvalue nearest to the previous one.
+#[test]
+fn hale_damped_track_jumped_far_into_the_left_half_plane() {
+    let settings = FlutterSettings {
+        speeds_m_s: vec![6.0, 7.0, 8.0, 9.0],
+        alpha_rad: 4f64.to_radians(),
+        modes: 4,
+        wake_chords: 10.0,
+        ..Default::default()
+    };
+    let r = flutter_sweep(&hale(16, 8, 4, 1, 1), &settings).unwrap();
+    assert!(r.failures.is_empty(), "{:?}", r.failures);
+}
+
 /// A trimmed sweep is about the flexible trim at each speed: its eigenvalues are those of a
 /// fixed-angle sweep at the trim angle of that speed (HALE wing, gravity, 1 g), not those at the
 /// fixed angle the settings name (0°, ignored). Each speed is a sweep of its own on both sides:
