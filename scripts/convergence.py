@@ -178,9 +178,10 @@ NOTES = """
   64 elements with 16 chordwise panels (`hale-trim-finest`); the elements and strips alone
   converge at first order from 16 + 8 on (-1.0 % against 128 + 64, about -1.2 % against the
   extrapolated limit 5.16 m), the chordwise panels alone give -0.6 %. The uniform strips the
-  cases had before sat 6.5 % above the finest row. The gust run's peak tip deflection is the
-  same to 6 digits with 100, 200 and 400 wake rows (`hale-gust-wake`), so the 100-row wake of
-  the HALE runs changes it by less than 1e-6.
+  cases had before sat 6.5 % above the finest row. The wake of the HALE runs is cut at 100
+  rows (61 m, 25 chords): the gust run's peak tip deflection is the same to 6 digits with 100,
+  200 and 400 rows (`hale-gust-wake`); the impulsive start's peak (`hale-wake`) is 0.6 % lower
+  with 100 rows than with 400 (200: -0.13 %), the starting vortex leaving the wake after 5 s.
 - `goland-flutter`: 16 graded strips are converged spanwise (8 or 32: within 0.07 %) and in
   the wake length (10 or 40 chords: within 0.04 %); the 16 chordwise panels are 0.4 % below 32.
   The mesh limit, about 171 m/s, is 3.5 % above the literature's 165 m/s (docs/validation.md:
@@ -198,11 +199,14 @@ NOTES = """
   the example uses the prescribed wake.
 - `hale-turbulence` (the RMS of the root bending moment over the first 20 s of the 60 s run,
   same seed): 16 + 8, 32 + 16 and 64 + 32 elements within 0.8 % of each other, 8 chordwise
-  panels -0.3 %. The case's vortex core is 0.1 of the shortest panel edge: with the default
+  panels -0.3 %; the 100-row wake gives 1.2 % more than the whole wake (400 rows over 20 s;
+  200: +0.5 %, `hale-turbulence-wake`). The case's vortex core is 0.1 of the shortest panel edge: with the default
   0.01 (`hale-turbulence-core`) the core is 1 % of the graded tip strip, the RMS is 2.8 % higher
   at 16 + 8 and still 1.5 % at 32 + 16, and the run at 64 + 32 fails at 3.8 s, the rolled-up tip
   wake acting almost singularly under the turbulence.
-- `hale-flutter`: HALE_FLUTTER_NOTE
+- `hale-flutter`: the flutter speed (the low-frequency instability near 17.6 m/s) at the
+  shipped 16 + 8 elements and 4 chordwise panels is within 0.2 % of 64 + 32 elements and of 8
+  chordwise panels.
 - Not rerun since the control points moved to the mid-angles (this file's git history has
   them): the rigid Goland gust with the step refined alone (8 chordwise, c/8 to c/64: the peak
   rises 6.7 %) and with two chordwise panels per step (16 to 64 panels: the peak stays within

@@ -343,20 +343,28 @@ fn hale_tracks_merged_onto_one_eigenvalue() {
     let r = flutter_sweep(&hale(8, 4, 4, 1, 1), &settings).unwrap();
     assert!(r.failures.is_empty(), "{:?}", r.failures);
     for k in 0..settings.speeds_m_s.len() {
-        let ev: Vec<c64> = r
-            .modes
-            .iter()
-            .map(|m| {
-                let [re, im] = m.eigenvalue[k].unwrap();
-                c64::new(re, im)
-            })
-            .collect();
+        let ev = eigenvalues_at(&r, k);
         println!("{} m/s: {ev:?}", settings.speeds_m_s[k]);
-        for a in 0..ev.len() {
-            for b in a + 1..ev.len() {
-                let gap = (ev[a] - ev[b]).norm() / ev[a].norm().max(ev[b].norm());
-                assert!(gap > 1e-6, "tracks {a} and {b} on one eigenvalue: {ev:?}");
-            }
+        assert_one_track_per_eigenvalue(&ev);
+    }
+}
+
+/// The tracked eigenvalues at the `k`-th speed of a sweep.
+fn eigenvalues_at(r: &FlutterResult, k: usize) -> Vec<c64> {
+    r.modes
+        .iter()
+        .map(|m| {
+            let [re, im] = m.eigenvalue[k].unwrap();
+            c64::new(re, im)
+        })
+        .collect()
+}
+
+fn assert_one_track_per_eigenvalue(ev: &[c64]) {
+    for a in 0..ev.len() {
+        for b in a + 1..ev.len() {
+            let gap = (ev[a] - ev[b]).norm() / ev[a].norm().max(ev[b].norm());
+            assert!(gap > 1e-6, "tracks {a} and {b} on one eigenvalue: {ev:?}");
         }
     }
 }
@@ -387,14 +395,7 @@ fn hale_overdamped_bending_hopped_between_roots() {
         let r = flutter_sweep(&model, &settings).unwrap();
         assert!(r.failures.is_empty(), "{speeds:?}: {:?}", r.failures);
         for (k, v) in speeds.iter().enumerate() {
-            let ev: Vec<c64> = r
-                .modes
-                .iter()
-                .map(|m| {
-                    let [re, im] = m.eigenvalue[k].unwrap();
-                    c64::new(re, im)
-                })
-                .collect();
+            let ev = eigenvalues_at(&r, k);
             println!("{v} m/s: {ev:?}");
             // One track holds the slow real root of the overdamped bending pair.
             assert!(
@@ -402,12 +403,7 @@ fn hale_overdamped_bending_hopped_between_roots() {
                     .any(|e| e.re < 0.0 && e.im.abs() <= 1e-9 * e.norm()),
                 "{ev:?}"
             );
-            for a in 0..ev.len() {
-                for b in a + 1..ev.len() {
-                    let gap = (ev[a] - ev[b]).norm() / ev[a].norm().max(ev[b].norm());
-                    assert!(gap > 1e-6, "tracks {a} and {b} on one eigenvalue: {ev:?}");
-                }
-            }
+            assert_one_track_per_eigenvalue(&ev);
         }
     }
 }
