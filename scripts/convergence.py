@@ -135,7 +135,7 @@ STUDIES = [
      [(f"{n} chordwise panels", [("chordwise_panels = 4", f"chordwise_panels = {n}"), ("=t_end_s", "20.0")])
       for n in (4, 8)]),
     ("hale-wake", "hale", "run", PEAK_UZ,
-     [(f"{n} wake rows", [("=max_rows", n)]) for n in (100, 200, 400)]),
+     [(f"{n} wake rows", [("=max_rows", n)]) for n in (100, 200, 400, 800)]),
     ("hale-turbulence-wake", "hale-turbulence", "run", RMS_ROOT,
      [(f"{n} wake rows", [("=max_rows", n), ("=t_end_s", "20.0")]) for n in (100, 200, 400)]),
     ("hale-gust-wake", "hale-gust", "run", PEAK_UZ,
@@ -168,8 +168,8 @@ NOTES = """
 - Graded lattices (`spanwise_spacing` "cosine" or "cosine-outer" on rigid wings, `spacing` of
   the beam segments of the wings on beams) put their control points at the spacing's
   mid-angles; their spanwise panels are then converged where uniform ones converge at first
-  order (`hale-trim-span` against `hale-trim-span-uniform`: 24 graded strips are where 192
-  uniform ones are).
+  order (`hale-trim-span` against `hale-trim-span-uniform`: 24 graded strips are about as
+  close to the limit, -1.2 %, as 192 uniform ones, +1.0 %).
 - The structures (`goland-beam`, `hale-beam`, `bend45`, `right-angle`) and the steady rigid
   wings (`rect-ar8`, `rect-ar6-naca0012`) are within 0.3 % of their finest rows at the shipped
   mesh.
@@ -178,10 +178,12 @@ NOTES = """
   64 elements with 16 chordwise panels (`hale-trim-finest`); the elements and strips alone
   converge at first order from 16 + 8 on (-1.0 % against 128 + 64, about -1.2 % against the
   extrapolated limit 5.16 m), the chordwise panels alone give -0.6 %. The uniform strips the
-  cases had before sat 6.5 % above the finest row. The wake of the HALE runs is cut at 100
-  rows (61 m, 25 chords): the gust run's peak tip deflection is the same to 6 digits with 100,
-  200 and 400 rows (`hale-gust-wake`); the impulsive start's peak (`hale-wake`) is 0.6 % lower
-  with 100 rows than with 400 (200: -0.13 %), the starting vortex leaving the wake after 5 s.
+  cases had before sat 6.5 % above the finest row. Wake length: the gust run's peak tip
+  deflection is the same to 6 digits with 100, 200 and 400 rows (`hale-gust-wake`), so
+  `hale-gust` keeps 100 (61 m, 25 chords); the impulsive start's peak (`hale-wake`) is 0.6 %
+  below the whole wake's (800 rows) with 100 rows, the starting vortex leaving the wake after
+  5 s, and within 0.03 % with 400, which `hale` and `hale-stall` keep (about twice the cost of
+  100 rows with the tree code).
 - `goland-flutter`: 16 graded strips are converged spanwise (8 or 32: within 0.07 %) and in
   the wake length (10 or 40 chords: within 0.04 %); the 16 chordwise panels are 0.4 % below 32.
   The mesh limit, about 171 m/s, is 3.5 % above the literature's 165 m/s (docs/validation.md:

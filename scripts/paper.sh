@@ -53,6 +53,8 @@ figure() {
 # The paper's lattice: uniform strips on the beam elements (the shipped cases grade the outer
 # ones toward the tip; see docs/paper.md, Table 2).
 UNIFORM='spacing "uniform"'
+# and its 100-row wake for the HALE runs (docs/paper.md).
+WAKE100='max_rows 100'
 
 # case_with FILE KEY VALUE...: a copy of FILE with each "KEY = ..." line set to VALUE.
 case_with() {
@@ -66,7 +68,7 @@ case_with() {
 }
 
 if [ "$what" = table2 ] || [ "$what" = all ]; then
-  case_with cases/hale.toml $UNIFORM > "$OUT/hale_table2.toml"
+  case_with cases/hale.toml $UNIFORM $WAKE100 > "$OUT/hale_table2.toml"
   $N trim "$OUT/hale_table2.toml" --json --out "$OUT/table2" --overwrite | tee "$OUT/table2.json"
 fi
 if [ "$what" = fig8 ] || [ "$what" = all ]; then
@@ -79,7 +81,7 @@ fi
 if [ "$what" = fig10 ] || [ "$what" = all ]; then
   for a in ${FIG10_ALPHAS:-4 6.5 8 10 12 14 16}; do
     # Wind frame (gravity along -z of the wing), as in docs/paper.md.
-    case_with cases/hale.toml $UNIFORM alpha_deg "$a" level_flight false > "$OUT/hale_aoa_$a.toml"
+    case_with cases/hale.toml $UNIFORM $WAKE100 alpha_deg "$a" level_flight false > "$OUT/hale_aoa_$a.toml"
     $N run "$OUT/hale_aoa_$a.toml" --out "$OUT/fig10_aoa_$a" --overwrite --json > "$OUT/fig10_aoa_$a.json" || true
     figure "$OUT/fig10_aoa_$a/plots/tip.png" "fig10_hale_aoa_${a}.png"
   done
@@ -112,10 +114,10 @@ if [ "$what" = fig15 ] || [ "$what" = all ]; then
 fi
 if [ "$what" = fig16 ] || [ "$what" = all ]; then
   for a in ${FIG16_ALPHAS:-6.5 16}; do
-    case_with cases/hale-stall.toml $UNIFORM alpha_deg "$a" level_flight false > "$OUT/hale_stall_aoa_$a.toml"
+    case_with cases/hale-stall.toml $UNIFORM $WAKE100 alpha_deg "$a" level_flight false > "$OUT/hale_stall_aoa_$a.toml"
     $N run "$OUT/hale_stall_aoa_$a.toml" --out "$OUT/fig16_stall_aoa_$a" --overwrite --json > "$OUT/fig16_stall_aoa_$a.json" || true
     figure "$OUT/fig16_stall_aoa_$a/plots/tip.png" "fig16_hale_stall_aoa_${a}.png"
-    case_with cases/hale.toml $UNIFORM alpha_deg "$a" level_flight false > "$OUT/hale_nostall_aoa_$a.toml"
+    case_with cases/hale.toml $UNIFORM $WAKE100 alpha_deg "$a" level_flight false > "$OUT/hale_nostall_aoa_$a.toml"
     [ -f "$OUT/fig10_aoa_$a/summary.json" ] || $N run "$OUT/hale_nostall_aoa_$a.toml" --out "$OUT/fig10_aoa_$a" --overwrite --json > "$OUT/fig10_aoa_$a.json" || true
   done
 fi
