@@ -29,9 +29,12 @@ def example(name):
 
 
 def edited(text, edits):
-    """Applies (old, new) text replacements; ("=key", value) sets every line `key = ...`."""
+    """Applies (old, new) text replacements; ("=key", value) sets every line `key = ...`, and
+    ("-key", None) removes those lines (the key takes its default)."""
     for old, new in edits:
-        if old.startswith("="):
+        if old.startswith("-"):
+            text, n = re.subn(rf"^{re.escape(old[1:])} = .*\n", "", text, flags=re.M)
+        elif old.startswith("="):
             pattern = rf"^({re.escape(old[1:])}) = [^#\n]*"
             text, n = re.subn(pattern, rf"\g<1> = {new}   ", text, flags=re.M)
         else:
@@ -75,8 +78,6 @@ CL_STALL = ("steady CL (with stall)", lambda j: j["CL"])
 RISE = ("flexible trim tip rise [m]", lambda j: j["tip_rise_m"])
 PEAK_CL = ("peak CL (prescribed wake)", lambda j: j["CL_max"])
 FLUTTER = ("flutter speed [m/s]", lambda j: j["flutter_speed_m_s"])
-# hale-turbulence's core line: removed, the case has the default core (0.01).
-CORE_LINE = "core_radius_panel_fraction = 0.1   # of the graded tip strip (0.46 m): see the header\n"
 RMS_ROOT = ("RMS root bending (out of plane) over 20 s [N m]", lambda j: next(
     c["rms"] for c in j["turbulence"]["channels"] if c["name"] == "root_bending_oop_N_m"))
 
@@ -129,7 +130,7 @@ STUDIES = [
         for a, b in ((16, 8), (32, 16), (64, 32))]),
     ("hale-turbulence-core", "hale-turbulence", "run", RMS_ROOT, [
         (f"{a} + {b} elements, core 0.01", [("elements = 16", f"elements = {a}"), ("elements = 8", f"elements = {b}"),
-                                             ("=t_end_s", "20.0"), (CORE_LINE, "")])
+                                             ("=t_end_s", "20.0"), ("-core_radius_panel_fraction", None)])
         for a, b in ((16, 8), (32, 16))]),
     ("hale-turbulence-chord", "hale-turbulence", "run", RMS_ROOT,
      [(f"{n} chordwise panels", [("chordwise_panels = 4", f"chordwise_panels = {n}"), ("=t_end_s", "20.0")])

@@ -34,6 +34,17 @@ fn temp(name: &str) -> std::path::PathBuf {
     d
 }
 
+/// The shipped example `name` with each `(old, new)` replaced; every `old` must occur, so an
+/// edited example cannot silently leave a test on other settings.
+fn example_with(name: &str, edits: &[(&str, &str)]) -> String {
+    let mut text = nansi::examples::example(name).unwrap().to_string();
+    for (old, new) in edits {
+        assert!(text.contains(old), "{name}: no {old:?} to replace");
+        text = text.replace(old, new);
+    }
+    text
+}
+
 #[test]
 fn example_lists_and_prints_cases() {
     let (code, out, _) = nansi(&["example"]);
@@ -85,9 +96,7 @@ fn modes_json_gives_ascending_frequencies() {
 fn bad_case_exits_nonzero_with_one_line_naming_the_field() {
     let dir = temp("bad");
     let case = dir.join("bad.toml");
-    let text = nansi::examples::example("bend45")
-        .unwrap()
-        .replace("ei2_n_m2 = 8.33333e5", "ei2_n_m2 = -8.0");
+    let text = example_with("bend45", &[("ei2_n_m2 = 8.33333e5", "ei2_n_m2 = -8.0")]);
     std::fs::write(&case, text).unwrap();
     for cmd in ["check", "static", "modes"] {
         let (code, out, err) = nansi(&[cmd, case.to_str().unwrap()]);
@@ -170,9 +179,7 @@ save_every = 4
     let ra = dir.join("ra.toml");
     std::fs::write(
         &ra,
-        nansi::examples::example("right-angle")
-            .unwrap()
-            .replace("t_end_s = 20.0", "t_end_s = 1.0"),
+        example_with("right-angle", &[("t_end_s = 20.0", "t_end_s = 1.0")]),
     )
     .unwrap();
     let (code, _, err) = nansi(&[
@@ -192,9 +199,9 @@ save_every = 4
     assert!(dir.join("b/vtk/beam.pvd").exists() && dir.join("b/plots/tip.png").exists());
 }
 
-/// `nansi flutter` on the shipped Goland case: the summary keys of the issue, a flutter speed
-/// within 2 % of the vortex-lattice literature (165 m/s, Murua, Palacios & Graham 2012), and
-/// its output folder. Bad speeds name the option.
+/// `nansi flutter` on the shipped Goland case: the summary keys of the issue, the flutter speed
+/// of its mesh (within 1 % of the 16 x 32 mesh of `goland_flutter_mesh_study`), and its output
+/// folder. Bad speeds name the option.
 #[test]
 fn flutter_finds_the_goland_flutter_speed_and_writes_its_folder() {
     let dir = temp("flutter");
@@ -252,13 +259,16 @@ fn flutter_finds_the_goland_flutter_speed_and_writes_its_folder() {
 #[test]
 fn flutter_bad_speeds_name_the_field_and_failed_speeds_exit_with_one() {
     let dir = temp("flutter-bad");
-    let text = nansi::examples::example("goland-flutter")
-        .unwrap()
-        .replace("elements = 16", "elements = 8")
-        .replace("chordwise_panels = 16", "chordwise_panels = 4")
-        .replace("alpha_deg = 0.0", "alpha_deg = 2.0")
-        .replace("modes = 6", "modes = 3")
-        .replace("wake_chords = 20.0", "wake_chords = 5.0");
+    let text = example_with(
+        "goland-flutter",
+        &[
+            ("elements = 16", "elements = 8"),
+            ("chordwise_panels = 16", "chordwise_panels = 4"),
+            ("alpha_deg = 0.0", "alpha_deg = 2.0"),
+            ("modes = 6", "modes = 3"),
+            ("wake_chords = 20.0", "wake_chords = 5.0"),
+        ],
+    );
     let case = dir.join("gf.toml");
     std::fs::write(&case, &text).unwrap();
     let path = case.to_str().unwrap();
@@ -389,9 +399,7 @@ fn sigint_ends_a_run_cleanly() {
     let case = dir.join("g.toml");
     std::fs::write(
         &case,
-        nansi::examples::example("goland-gust")
-            .unwrap()
-            .replace("steps = 480", "steps = 100000"),
+        example_with("goland-gust", &[("steps = 480", "steps = 100000")]),
     )
     .unwrap();
     let out = dir.join("o");
@@ -438,10 +446,13 @@ fn sigint_ends_a_run_cleanly() {
 fn run_histories_carry_root_and_station_loads() {
     let dir = temp("loads");
     let gust = dir.join("gust.toml");
-    let text = nansi::examples::example("goland-gust")
-        .unwrap()
-        .replace("steps = 480", "steps = 8")
-        .replace("save_every = 10", "save_every = 4");
+    let text = example_with(
+        "goland-gust",
+        &[
+            ("steps = 480", "steps = 8"),
+            ("save_every = 10", "save_every = 4"),
+        ],
+    );
     std::fs::write(&gust, format!("{text}\n[output]\nstations_m = [3.048]\n")).unwrap();
     let out = dir.join("g");
     let (code, _, err) = nansi(&[
@@ -491,9 +502,7 @@ fn run_histories_carry_root_and_station_loads() {
     assert!(surface.contains("Name=\"delta_p_Pa\""));
 
     let ra = dir.join("ra.toml");
-    let text = nansi::examples::example("right-angle")
-        .unwrap()
-        .replace("t_end_s = 20.0", "t_end_s = 0.5");
+    let text = example_with("right-angle", &[("t_end_s = 20.0", "t_end_s = 0.5")]);
     std::fs::write(&ra, format!("{text}\n[output]\nstations_m = [5.0, 15.0]\n")).unwrap();
     let (code, _, err) = nansi(&[
         "run",
@@ -677,12 +686,11 @@ fn static_json_gives_the_tip_position_and_refuses_the_circulation_stall_mode() {
     let tip_y = 24.384 + 12.192 * 10f64.to_radians().cos();
     assert!((y("tip_position_m") - y("tip_displacement_m") - tip_y).abs() < 1e-9);
     let wing = dir.join("ar6.toml");
-    let text = nansi::examples::example("rect-ar6-naca0012").unwrap();
-    std::fs::write(
-        &wing,
-        text.replace("mode = \"loads\"", "mode = \"circulation\""),
-    )
-    .unwrap();
+    let text = example_with(
+        "rect-ar6-naca0012",
+        &[("mode = \"loads\"", "mode = \"circulation\"")],
+    );
+    std::fs::write(&wing, text).unwrap();
     let (code, _, err) = nansi(&["static", wing.to_str().unwrap()]);
     assert_eq!(code, 1);
     assert_eq!(err.trim().lines().count(), 1, "{err}");

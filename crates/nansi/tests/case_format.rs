@@ -261,6 +261,9 @@ fn level_flight_turns_gravity_in_coupled_statics() {
 #[ignore = "slow: about a minute of HALE trims on fine lattices"]
 fn hale_trim_tip_rise_converges_with_panels() {
     let base = nansi::examples::example("hale").unwrap();
+    for key in ["elements = 16", "elements = 8", "chordwise_panels = 4"] {
+        assert_eq!(base.matches(key).count(), 1, "hale: {key:?} to refine");
+    }
     let rise = |k: usize, nc: usize| {
         let text = base
             .replace("elements = 16", &format!("elements = {}", 16 * k))
