@@ -13,8 +13,9 @@
 //! `d × δF + (δφ_q × d) × F₀`) takes them to the beam nodes.
 //!
 //! **Eigenvalues.** The in-vacuo modes about the deformed state (right eigenvectors `φ` of the
-//! pencil, left `ψ` by inverse iteration, `ψᵀ M φ = 1`), both members of each conjugate pair,
-//! are the basis: `x = Φ η` and `s η = (diag(s_j) − Ψᵀ B Q(s) Φ) η`. This nonlinear eigenproblem
+//! pencil from the sparse shift-invert solver of [`nansi_beam::eigen`], refined and joined by
+//! the left `ψ` with one inverse-iteration step on the sparse pencil, `ψᵀ M φ = 1`), both
+//! members of each conjugate pair, are the basis: `x = Φ η` and `s η = (diag(s_j) − Ψᵀ B Q(s) Φ) η`. This nonlinear eigenproblem
 //! in `s` is solved by the secant method on the fixed point `s = λ(s)` (evaluate `Q` at the
 //! current `s`, take the eigenvalue `λ` of the small matrix that belongs to the mode followed),
 //! so the eigenvalue is exact for the discrete-time aerodynamics, damping included; there is no
@@ -39,10 +40,13 @@ use crate::model::AeroelasticModel;
 use crate::statics::{solve_static_aeroelastic, StaticAeroSettings};
 use crate::trim::TrimSettings;
 use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use faer::sparse::{SparseColMat, Triplet};
 use faer::{c64, Mat};
 use nalgebra::Vector3;
-use nansi_beam::residual::{node_offset, Assembler, Derivative, LoadInput, RateMap};
-use nansi_beam::BeamState;
+use nansi_beam::linearize::{mul_transpose_vec, mul_vec};
+use nansi_beam::residual::{node_offset, LoadInput};
+use nansi_beam::{BeamState, EigenPair, EigenSettings, Linearization};
 use nansi_uvlm::frequency::{PreparedMotions, SurfaceMotion, C3};
 use nansi_uvlm::{Freestream, FrequencyUvlm};
 use rayon::prelude::*;
@@ -65,8 +69,7 @@ struct Attached {
 pub struct CoupledLinearisation {
     n: usize,
     beam_nodes: usize,
-    k: Mat<f64>,
-    m: Mat<f64>,
+    structure: Linearization,
     aero: Option<FrequencyUvlm>,
     attached: Vec<Attached>,
 }
@@ -112,18 +115,8 @@ impl CoupledLinearisation {
                  element over the whole beam)",
             ));
         }
-        let asm = Assembler::new(&model.beam);
-        let n = asm.size();
-        let x = state.unknowns();
-        let load = LoadInput::default();
-        let (_, kv) = asm.jacobian(&x, RateMap::STATIC, &state.rot, &load, Derivative::Total);
-        let (_, mv) = asm.jacobian(&x, RateMap::STATIC, &state.rot, &load, Derivative::Rates);
-        let mut k = Mat::<f64>::zeros(n, n);
-        let mut m = Mat::<f64>::zeros(n, n);
-        for (((r, c), kvv), mvv) in asm.pattern.iter().zip(&kv).zip(&mv) {
-            k[(*r, *c)] += kvv;
-            m[(*r, *c)] += mvv;
-        }
+        let structure = nansi_beam::linearize(&model.beam, state, &LoadInput::default())?;
+        let n = structure.layout.size();
         let (nc, ns) = (map.chordwise_panels(), map.spanwise_panels());
         let mut attached = Vec::with_capacity((nc + 1) * (ns + 1));
         let aero = if density_kg_m3 > 0.0 {
@@ -158,8 +151,7 @@ impl CoupledLinearisation {
         Ok(Self {
             n,
             beam_nodes: model.beam.mesh.nodes.len(),
-            k,
-            m,
+            structure,
             aero: aero.map(|a| a.0),
             attached,
         })
@@ -189,13 +181,10 @@ impl CoupledLinearisation {
     pub fn size(&self) -> usize {
         self.n
     }
-    /// Structural stiffness `K = ∂R/∂x` (dense).
-    pub fn stiffness(&self) -> &Mat<f64> {
-        &self.k
-    }
-    /// Structural mass `M = ∂R/∂ẋ` (dense, singular).
-    pub fn mass(&self) -> &Mat<f64> {
-        &self.m
+    /// The structure linearised about the equilibrium ([`nansi_beam::linearize`]): `K = ∂R/∂x`
+    /// is its `tangent` (no gyroscopic terms at rest), `M = ∂R/∂ẋ` its `mass` (singular).
+    pub fn structure(&self) -> &Linearization {
+        &self.structure
     }
     /// The linear aerodynamics (`None` in vacuo).
     pub fn aerodynamics(&self) -> Option<&FrequencyUvlm> {
@@ -321,29 +310,20 @@ impl ModalBasis {
             ));
         }
         let n = lin.n;
-        let a = lin.k.partial_piv_lu().solve(&lin.m);
-        if a.col_iter().any(|c| c.iter().any(|v| !v.is_finite())) {
-            return Err(AeroelasticError::invalid(
-                "beam",
-                "singular stiffness about the equilibrium (is the beam clamped?)",
-            ));
-        }
-        let eig = a
-            .eigen()
-            .map_err(|e| AeroelasticError::invalid("flutter.modes", format!("eigen: {e:?}")))?;
-        let (sv, u) = (eig.S(), eig.U());
-        let big = sv
-            .column_vector()
-            .iter()
-            .map(|v| v.norm())
-            .fold(0.0, f64::max);
-        let mut found: Vec<(f64, usize)> = (0..n)
-            .filter_map(|j| {
-                let mu = sv[j];
-                (mu.norm() > 1e-10 * big && mu.im > 0.0).then(|| (1.0 / mu.norm(), j))
-            })
-            .collect();
-        found.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let settings = EigenSettings::default();
+        // Real eigenvalues (a static instability) are no vibration modes: ask for more while
+        // some are among the nearest.
+        let mut want = count;
+        let found = loop {
+            let pairs = nansi_beam::eigen(&lin.structure, want, &settings)?;
+            let got = pairs.len();
+            let oscillatory: Vec<EigenPair> =
+                pairs.into_iter().filter(|p| p.value.im > 0.0).collect();
+            if oscillatory.len() >= count || got < want {
+                break oscillatory;
+            }
+            want += count - oscillatory.len();
+        };
         if found.len() < count {
             return Err(AeroelasticError::invalid(
                 "flutter.modes",
@@ -354,47 +334,42 @@ impl ModalBasis {
         let mut eigenvalues = Vec::with_capacity(nb);
         let mut right = Mat::<c64>::zeros(n, nb);
         let mut left = Mat::<c64>::zeros(n, nb);
-        let mc = Mat::<c64>::from_fn(n, n, |i, j| c64::new(lin.m[(i, j)], 0.0));
-        let kc = Mat::<c64>::from_fn(n, n, |i, j| c64::new(lin.k[(i, j)], 0.0));
-        let unit = |v: &mut Mat<c64>| -> Result<()> {
-            let scale = v.col(0).iter().map(|x| x.norm()).fold(0.0, f64::max);
+        let (kk, mm) = (&lin.structure.tangent, &lin.structure.mass);
+        let unit = |v: Vec<c64>| -> Result<Vec<c64>> {
+            let scale = v.iter().map(|x| x.norm()).fold(0.0, f64::max);
             if !(scale.is_finite() && scale > 0.0) {
                 return Err(AeroelasticError::invalid(
                     "flutter.modes",
                     "eigenvector refinement failed",
                 ));
             }
-            for x in v.col_mut(0).iter_mut() {
-                *x /= scale;
-            }
-            Ok(())
+            Ok(v.into_iter().map(|x| x / scale).collect())
         };
-        for (p, &(_, j)) in found.iter().take(count).enumerate() {
-            let s0 = -sv[j].inv();
-            // One inverse-iteration step on (s M + K) refines the right eigenvector, and on its
-            // transpose gives the left one; the two-sided Rayleigh quotient then gives s to
-            // round-off (the dense eigen-solver's real parts are only good to ~1e-8 |s|).
-            let lu = Mat::<c64>::from_fn(n, n, |r, c| {
-                s0 * (1.0 + 1e-10) * lin.m[(r, c)] + lin.k[(r, c)]
-            })
-            .partial_piv_lu();
-            let mut phi = &mc * Mat::<c64>::from_fn(n, 1, |i, _| u[(i, j)]);
-            let mut psi = mc.transpose() * Mat::<c64>::from_fn(n, 1, |i, _| u[(i, j)]);
-            lu.solve_in_place(phi.as_mut());
-            lu.solve_transpose_in_place(psi.as_mut());
-            unit(&mut phi)?;
-            unit(&mut psi)?;
-            let pm: c64 = (psi.transpose() * &mc * &phi)[(0, 0)];
-            let pk: c64 = (psi.transpose() * &kc * &phi)[(0, 0)];
+        for (p, pair) in found.iter().take(count).enumerate() {
+            // One inverse-iteration step on (s M + K) refines the right eigenvector (the
+            // iterative solution's is good to its tolerance, ~1e-9), and on its transpose gives
+            // the left one; the two-sided Rayleigh quotient then gives s to round-off.
+            let lu = complex_pencil_lu(kk, mm, pair.value * (1.0 + 1e-10))?;
+            let solve = |rhs: Vec<c64>, transpose: bool| -> Result<Vec<c64>> {
+                let mut w = Mat::<c64>::from_fn(n, 1, |i, _| rhs[i]);
+                if transpose {
+                    lu.solve_transpose_in_place(w.as_mut());
+                } else {
+                    lu.solve_in_place(w.as_mut());
+                }
+                unit(w.col(0).iter().copied().collect())
+            };
+            let phi = solve(complex_mul(mm, &pair.right, false), false)?;
+            let psi = solve(complex_mul(mm, &pair.right, true), true)?;
+            let (mphi, kphi) = (complex_mul(mm, &phi, false), complex_mul(kk, &phi, false));
+            let pm: c64 = psi.iter().zip(&mphi).map(|(a, b)| a * b).sum();
+            let pk: c64 = psi.iter().zip(&kphi).map(|(a, b)| a * b).sum();
             let s = -pk / pm;
-            let phi: Vec<c64> = phi.col(0).iter().copied().collect();
-            let psi = Mat::<c64>::from_fn(n, 1, |i, _| psi[(i, 0)]);
-            let norm = pm;
             for (q, (sq, conj)) in [(s, false), (s.conj(), true)].into_iter().enumerate() {
                 let col = 2 * p + q;
                 eigenvalues.push(sq);
                 for i in 0..n {
-                    let (r, l) = (phi[i], psi[(i, 0)] / norm);
+                    let (r, l) = (phi[i], psi[i] / pm);
                     right[(i, col)] = if conj { r.conj() } else { r };
                     left[(i, col)] = if conj { l.conj() } else { l };
                 }
@@ -458,6 +433,45 @@ impl ModalBasis {
         }
         out
     }
+}
+
+/// `A x` (or `Aᵀ x`) for a real sparse `A` and a complex `x`.
+fn complex_mul(a: &SparseColMat<usize, f64>, x: &[c64], transpose: bool) -> Vec<c64> {
+    let mul = if transpose {
+        mul_transpose_vec
+    } else {
+        mul_vec
+    };
+    let re: Vec<f64> = x.iter().map(|v| v.re).collect();
+    let im: Vec<f64> = x.iter().map(|v| v.im).collect();
+    mul(a, &re)
+        .into_iter()
+        .zip(mul(a, &im))
+        .map(|(r, i)| c64::new(r, i))
+        .collect()
+}
+
+/// Sparse LU of `K + s M` (complex `s`; the pattern of K contains that of M).
+fn complex_pencil_lu(
+    k: &SparseColMat<usize, f64>,
+    m: &SparseColMat<usize, f64>,
+    s: c64,
+) -> Result<Lu<usize, c64>> {
+    let fail = |e: String| AeroelasticError::invalid("flutter.modes", format!("pencil LU: {e}"));
+    let mut t = Vec::with_capacity(k.compute_nnz() + m.compute_nnz());
+    for (mat, f) in [(k, c64::new(1.0, 0.0)), (m, s)] {
+        let sym = mat.symbolic();
+        let (cp, ri, v) = (sym.col_ptr(), sym.row_idx(), mat.val());
+        for c in 0..mat.ncols() {
+            for q in cp[c]..cp[c + 1] {
+                t.push(Triplet::new(ri[q], c, f * v[q]));
+            }
+        }
+    }
+    let a = SparseColMat::<usize, c64>::try_new_from_triplets(k.nrows(), k.ncols(), &t)
+        .map_err(|e| fail(format!("{e:?}")))?;
+    let symbolic = SymbolicLu::try_new(a.symbolic()).map_err(|e| fail(format!("{e:?}")))?;
+    Lu::try_new_with_symbolic(symbolic, a.as_ref()).map_err(|e| fail(format!("{e:?}")))
 }
 
 /// Modal assurance criterion `|aᴴ b|² / (aᴴa bᴴb)` of two complex shapes.

@@ -106,10 +106,7 @@ fn coupled_linearisation_equals_central_differences() {
         .zip(&rm)
         .map(|(a, b)| (a - b) / (2.0 * eps))
         .collect();
-    let k = lin.stiffness();
-    let lin_s: Vec<f64> = (0..n)
-        .map(|i| (0..n).map(|j| k[(i, j)] * dx[j]).sum())
-        .collect();
+    let lin_s = nansi_beam::linearize::mul_vec(&lin.structure().tangent, &dx);
     let e_s = rel(&lin_s, &fd_s);
     // Aerodynamics and their transfer: the nodal loads of the nonlinear steady solve.
     let fp = nonlinear_loads(&model, &sp, &flow, wake_m);

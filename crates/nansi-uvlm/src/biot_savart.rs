@@ -138,6 +138,91 @@ pub fn segment_velocity(
     crate::vec3::scale(c, mag / cn)
 }
 
+/// [`segment_velocity`] with its exact derivatives with respect to the end points: the velocity
+/// \[m/s\] and the Jacobians `∂v/∂a`, `∂v/∂b` \[1/s\] (row: velocity component, column: end
+/// point coordinate). Zero with zero derivatives where [`segment_velocity`] is zero by its
+/// degenerate cases or the cut-off core. The frequency-domain linearisation needs these for every
+/// wake node seen from every control point; written out they cost about a sixth of dual numbers
+/// seeded one coordinate at a time.
+///
+/// With `r1 = p − a`, `r2 = p − b`, `r0 = r1 − r2`, `c = r1 × r2`, `q = c·c` and
+/// `s = r0·(r1/|r1| − r2/|r2|)`, the velocity is `v = Γ/(4π) K(h) s c / q`, `h = √q/|r0|`.
+pub fn segment_velocity_gradient(
+    p: V3,
+    a: V3,
+    b: V3,
+    gamma: f64,
+    model: CoreModel,
+    rc: f64,
+) -> (V3, [[f64; 3]; 3], [[f64; 3]; 3]) {
+    let zero = ([0.0; 3], [[0.0; 3]; 3], [[0.0; 3]; 3]);
+    let r1 = crate::vec3::sub(p, a);
+    let r2 = crate::vec3::sub(p, b);
+    let r0 = crate::vec3::sub(r1, r2);
+    let l0 = norm(r0);
+    let c = cross(r1, r2);
+    let q = dot(c, c);
+    if l0 == 0.0 || q == 0.0 {
+        return zero;
+    }
+    let cn = q.sqrt();
+    let h = cn / l0;
+    let (k, dk) = core_factor_slope(model, h, rc);
+    if k == 0.0 && dk == 0.0 {
+        return zero;
+    }
+    let (n1, n2) = (norm(r1), norm(r2));
+    let u1 = crate::vec3::scale(r1, 1.0 / n1);
+    let u2 = crate::vec3::scale(r2, 1.0 / n2);
+    let du = crate::vec3::sub(u1, u2);
+    let s = dot(r0, du);
+    let f = gamma * FOUR_PI_INV / q;
+    let v = crate::vec3::scale(c, f * k * s);
+    // Gradients of s, q and h with respect to r1 and r2 (l0 moves with r0 = r1 − r2).
+    let ds1: V3 = std::array::from_fn(|i| du[i] + (r0[i] - u1[i] * dot(u1, r0)) / n1);
+    let ds2: V3 = std::array::from_fn(|i| -du[i] - (r0[i] - u2[i] * dot(u2, r0)) / n2);
+    let dq1 = crate::vec3::scale(cross(r2, c), 2.0);
+    let dq2 = crate::vec3::scale(cross(c, r1), 2.0);
+    let dh = |dq: V3, sign: f64| -> V3 {
+        std::array::from_fn(|i| dq[i] / (2.0 * cn * l0) - sign * h * r0[i] / (l0 * l0))
+    };
+    let (dh1, dh2) = (dh(dq1, 1.0), dh(dq2, -1.0));
+    // ∂v/∂r = f [c (s k' ∇h + k ∇s − k s ∇q / q)ᵀ + k s ∂c/∂r], ∂c/∂r1 = −[r2]×, ∂c/∂r2 = [r1]×.
+    let jac = |ds: V3, dq: V3, dh: V3, dc: [[f64; 3]; 3]| -> [[f64; 3]; 3] {
+        let g: V3 = std::array::from_fn(|j| s * dk * dh[j] + k * ds[j] - k * s * dq[j] / q);
+        std::array::from_fn(|i| std::array::from_fn(|j| f * (c[i] * g[j] + k * s * dc[i][j])))
+    };
+    let skew = |w: V3, sign: f64| -> [[f64; 3]; 3] {
+        [
+            [0.0, -sign * w[2], sign * w[1]],
+            [sign * w[2], 0.0, -sign * w[0]],
+            [-sign * w[1], sign * w[0], 0.0],
+        ]
+    };
+    let j1 = jac(ds1, dq1, dh1, skew(r2, -1.0));
+    let j2 = jac(ds2, dq2, dh2, skew(r1, 1.0));
+    // r1 = p − a and r2 = p − b: the end points move the other way.
+    let neg = |m: [[f64; 3]; 3]| m.map(|row| row.map(|x| -x));
+    (v, neg(j1), neg(j2))
+}
+
+/// [`core_factor`] and its slope `dK/dh` \[1/m\] (zero on both sides of the cut-off).
+fn core_factor_slope(model: CoreModel, h: f64, rc: f64) -> (f64, f64) {
+    let k = core_factor(model, h, rc);
+    let dk = match model {
+        CoreModel::MookCutoff => 0.0,
+        CoreModel::LambOseen => {
+            let b = LAMB_OSEEN_BETA / (rc * rc);
+            2.0 * b * h * (-b * h * h).exp()
+        }
+        CoreModel::Vatistas2 => {
+            let w = rc.powi(4) + h.powi(4);
+            2.0 * h * rc.powi(4) / (w * w.sqrt())
+        }
+    };
+    (k, dk)
+}
+
 /// One chunk of [`LANES`] segments, structure-of-arrays. Unused lanes are degenerate
 /// (zero-length, zero circulation) segments that contribute exactly zero.
 #[derive(Debug, Clone, Copy, Default)]

@@ -30,7 +30,7 @@
 //!
 //! Units SI: positions m, velocities m/s, circulation m²/s, forces N, `s` 1/s.
 
-use crate::biot_savart::{segment_velocity, CoreModel};
+use crate::biot_savart::{segment_velocity, segment_velocity_gradient, CoreModel};
 use crate::error::{count, finite_points, invalid, positive, Result, UvlmError};
 use crate::lattice::Lattice;
 use crate::solver::UvlmParams;
@@ -360,7 +360,6 @@ impl FrequencyUvlm {
                 .map(|&x| {
                     let mut jac = vec![[0.0; 9]; per];
                     let (mut v_only, mut grad_only) = ([0.0; 3], [0.0; 9]);
-                    let xd = x.map(Dual64::from);
                     for g in &segs {
                         let (mut a, mut b) = (all[g.a], all[g.b]);
                         if g.mirror {
@@ -368,40 +367,25 @@ impl FrequencyUvlm {
                             b[1] = -b[1];
                         }
                         let only = g.a >= nr && g.b >= nr;
-                        for (end, node) in [(0, g.a), (1, g.b)] {
+                        let (v, da, db) = segment_velocity_gradient(x, a, b, g.gamma, core, rc);
+                        for (node, d) in [(g.a, da), (g.b, db)] {
                             if node < nr {
                                 continue;
                             }
-                            for col in 0..3 {
-                                let seed = |p: V3, e: usize| -> [Dual64; 3] {
-                                    std::array::from_fn(|c| {
-                                        Dual64::new(
-                                            p[c],
-                                            if e == end && c == col { 1.0 } else { 0.0 },
-                                        )
-                                    })
-                                };
-                                let v = g_segment_velocity(
-                                    xd,
-                                    seed(a, 0),
-                                    seed(b, 1),
-                                    g.gamma,
-                                    core,
-                                    rc,
-                                );
-                                // A mirrored endpoint moves with y reversed.
-                                let sg = if g.mirror && col == 1 { -1.0 } else { 1.0 };
-                                for row in 0..3 {
-                                    jac[node - nr][3 * row + col] += sg * v[row].eps;
+                            for (row, d_row) in d.iter().enumerate() {
+                                for (col, dv) in d_row.iter().enumerate() {
+                                    // A mirrored endpoint moves with y reversed.
+                                    let sg = if g.mirror && col == 1 { -1.0 } else { 1.0 };
+                                    jac[node - nr][3 * row + col] += sg * dv;
                                     if only {
-                                        grad_only[3 * row + col] -= v[row].eps;
+                                        grad_only[3 * row + col] -= dv;
                                     }
                                 }
-                                if only && end == 0 && col == 0 {
-                                    for (o, vr) in v_only.iter_mut().zip(&v) {
-                                        *o += vr.re;
-                                    }
-                                }
+                            }
+                        }
+                        if only {
+                            for (o, vr) in v_only.iter_mut().zip(&v) {
+                                *o += vr;
                             }
                         }
                     }

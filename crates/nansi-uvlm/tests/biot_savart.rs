@@ -5,7 +5,8 @@ mod common;
 use common::report;
 use common::Lcg;
 use nansi_uvlm::biot_savart::{
-    add_induced_velocities, induced_velocities, segment_velocity, RingGrid,
+    add_induced_velocities, induced_velocities, segment_velocity, segment_velocity_gradient,
+    RingGrid,
 };
 use nansi_uvlm::*;
 
@@ -64,6 +65,77 @@ fn biot_savart_kernel_equals_scalar_reference() {
 
 /// A target on a segment, on its extension, or at an end point gives finite values with every
 /// core model (kernel and reference), and zero on the segment's line.
+/// The analytic end-point Jacobians against fourth-order central differences of the scalar
+/// reference, for every core, with targets inside and outside the core (the cut-off core's
+/// zero inside it included). A sign or a term missing from one of the gradients is an O(1)
+/// error; the differences are good to about 1e-10 here.
+#[test]
+fn segment_velocity_gradient_equals_central_differences() {
+    let mut rng = Lcg(11);
+    let rc = 0.05;
+    for model in MODELS {
+        for case in 0..200 {
+            let (a, b) = (rng.point(1.0), rng.point(1.0));
+            // Every fourth target close to the segment's line, so the core matters.
+            let p = if case % 4 == 0 {
+                let s = rng.next().abs();
+                let d = rng.point(0.04);
+                std::array::from_fn(|i| a[i] + s * (b[i] - a[i]) + d[i])
+            } else {
+                rng.point(1.5)
+            };
+            let g = rng.next();
+            let (v, da, db) = segment_velocity_gradient(p, a, b, g, model, rc);
+            let v_ref = segment_velocity(p, a, b, g, model, rc);
+            let scale = v_ref.iter().fold(0.0_f64, |m, x| m.max(x.abs())).max(1e-3);
+            for i in 0..3 {
+                assert!(
+                    (v[i] - v_ref[i]).abs() <= 1e-13 * scale,
+                    "{model:?} velocity"
+                );
+            }
+            // Cut-off core: the derivative does not exist at the cut-off; skip targets near it.
+            let h = {
+                let r0: [f64; 3] = std::array::from_fn(|i| b[i] - a[i]);
+                let r1: [f64; 3] = std::array::from_fn(|i| p[i] - a[i]);
+                let c = [
+                    r0[1] * r1[2] - r0[2] * r1[1],
+                    r0[2] * r1[0] - r0[0] * r1[2],
+                    r0[0] * r1[1] - r0[1] * r1[0],
+                ];
+                (c.iter().map(|x| x * x).sum::<f64>() / r0.iter().map(|x| x * x).sum::<f64>())
+                    .sqrt()
+            };
+            if model == CoreModel::MookCutoff && (h - rc).abs() < 1e-3 {
+                continue;
+            }
+            let e = 1e-4;
+            for (end, jac) in [(0, da), (1, db)] {
+                for col in 0..3 {
+                    let at = |t: f64| {
+                        let (mut a2, mut b2) = (a, b);
+                        if end == 0 {
+                            a2[col] += t;
+                        } else {
+                            b2[col] += t;
+                        }
+                        segment_velocity(p, a2, b2, g, model, rc)
+                    };
+                    let (m2, m1, p1, p2) = (at(-2.0 * e), at(-e), at(e), at(2.0 * e));
+                    for row in 0..3 {
+                        let fd = (m2[row] - 8.0 * m1[row] + 8.0 * p1[row] - p2[row]) / (12.0 * e);
+                        assert!(
+                            (jac[row][col] - fd).abs() <= 1e-6 * (1.0 + fd.abs()),
+                            "{model:?} case {case} end {end} d v{row}/d x{col}: {} vs {fd}",
+                            jac[row][col]
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
 #[test]
 fn biot_savart_finite_on_segment_and_extension() {
     let (a, b) = ([0.0, 0.0, 0.0], [1.0, 0.5, 0.0]);
