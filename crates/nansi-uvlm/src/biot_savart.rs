@@ -138,6 +138,68 @@ pub fn segment_velocity(
     crate::vec3::scale(c, mag / cn)
 }
 
+/// Velocities \[m/s per unit circulation\] at one point of the edges of a structured
+/// `rows × cols` lattice of rings, each edge evaluated once and shared by the two rings on its
+/// sides: half the segment evaluations of ring by ring, for influence matrices. Reversing a
+/// segment negates [`segment_velocity`] exactly, so summing a ring's edges in its own order
+/// ([`Self::ring`]) gives the ring-by-ring sums bit for bit.
+pub(crate) struct RingEdges {
+    cols: usize,
+    /// Edge `(i, j) → (i, j+1)`, `i ≤ rows`: own, mirror image.
+    across: Vec<[V3; 2]>,
+    /// Edge `(i, j) → (i+1, j)`, `j ≤ cols`.
+    along: Vec<[V3; 2]>,
+}
+
+impl RingEdges {
+    /// The edges of the lattice of nodes `node(i, j)` (`i ≤ rows`, `j ≤ cols`) seen from `x`;
+    /// with `mirror`, each with its image in `y = 0` of opposite circulation (zero without).
+    pub(crate) fn new(
+        x: V3,
+        rows: usize,
+        cols: usize,
+        node: impl Fn(usize, usize) -> V3,
+        model: CoreModel,
+        rc: f64,
+        mirror: bool,
+    ) -> Self {
+        let seg = |a: V3, b: V3| {
+            let own = segment_velocity(x, a, b, 1.0, model, rc);
+            let m = crate::vec3::mirror_y;
+            let image = if mirror {
+                segment_velocity(x, m(a), m(b), -1.0, model, rc)
+            } else {
+                [0.0; 3]
+            };
+            [own, image]
+        };
+        Self {
+            cols,
+            across: (0..=rows)
+                .flat_map(|i| (0..cols).map(move |j| (i, j)))
+                .map(|(i, j)| seg(node(i, j), node(i, j + 1)))
+                .collect(),
+            along: (0..rows)
+                .flat_map(|i| (0..=cols).map(move |j| (i, j)))
+                .map(|(i, j)| seg(node(i, j), node(i + 1, j)))
+                .collect(),
+        }
+    }
+
+    /// The edges of ring `(i, j)` in its order `(i, j) → (i, j+1) → (i+1, j+1) → (i+1, j)`,
+    /// each as (own, image).
+    pub(crate) fn ring(&self, i: usize, j: usize) -> [[V3; 2]; 4] {
+        let c = self.cols;
+        let neg = |e: [V3; 2]| e.map(|v| v.map(|x| -x));
+        [
+            self.across[i * c + j],
+            self.along[i * (c + 1) + j + 1],
+            neg(self.across[(i + 1) * c + j]),
+            neg(self.along[i * (c + 1) + j]),
+        ]
+    }
+}
+
 /// [`segment_velocity`] with its exact derivatives with respect to the end points: the velocity
 /// \[m/s\] and the Jacobians `∂v/∂a`, `∂v/∂b` \[1/s\] (row: velocity component, column: end
 /// point coordinate). Zero with zero derivatives where [`segment_velocity`] is zero by its

@@ -30,11 +30,11 @@
 //!
 //! Units SI: positions m, velocities m/s, circulation m²/s, forces N, `s` 1/s.
 
-use crate::biot_savart::{segment_velocity, segment_velocity_gradient, CoreModel};
+use crate::biot_savart::{segment_velocity_gradient, CoreModel, RingEdges};
 use crate::error::{count, finite_points, invalid, positive, Result, UvlmError};
 use crate::lattice::Lattice;
 use crate::solver::UvlmParams;
-use crate::vec3::{add, cross, dot, lerp, mirror_y, norm, scale, sub, V3};
+use crate::vec3::{add, cross, dot, lerp, norm, scale, sub, V3};
 use faer::c64;
 use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::Mat;
@@ -185,17 +185,28 @@ impl FrequencyUvlm {
             }
         };
         let (core, sym) = (params.core.model, params.symmetry);
-        let ring_v = |x: V3, ring: [usize; 4], all: &[V3]| -> V3 {
-            let mut v = [0.0; 3];
-            for (a, b) in ring_segs(ring) {
-                v = add(v, segment_velocity(x, all[a], all[b], 1.0, core, rc));
-                if sym {
-                    let (ma, mb) = (mirror_y(all[a]), mirror_y(all[b]));
-                    v = add(v, segment_velocity(x, ma, mb, -1.0, core, rc));
-                }
-            }
-            v
-        };
+        // Every ring of the bound lattice or the wake at `x` (node indices into `all`), its
+        // edges summed in its own order with their images.
+        let grid_v =
+            |x: V3, rows: usize, node: &(dyn Fn(usize, usize) -> usize + Sync), all: &[V3]| {
+                let edges = RingEdges::new(x, rows, ns, |i, j| all[node(i, j)], core, rc, sym);
+                (0..rows * ns)
+                    .map(|k| {
+                        edges
+                            .ring(k / ns, k % ns)
+                            .iter()
+                            .fold([0.0; 3], |v, [own, image]| {
+                                let v = add(v, *own);
+                                if sym {
+                                    add(v, *image)
+                                } else {
+                                    v
+                                }
+                            })
+                    })
+                    .collect::<Vec<V3>>()
+            };
+        let bound_node = |i: usize, j: usize| i * (ns + 1) + j;
         let bound_ring = |k: usize| {
             let (i, j) = (k / ns, k % ns);
             let at = |i: usize, j: usize| i * (ns + 1) + j;
@@ -209,31 +220,31 @@ impl FrequencyUvlm {
                 wnode(r + 1, j),
             ]
         };
-        let all = &all_nodes0;
-        let aic: Vec<f64> = (0..m * m)
+        let aic: Vec<f64> = (0..m)
             .into_par_iter()
-            .map(|q| {
-                let (i, k) = (q / m, q % m);
-                dot(
-                    ring_v(p.control_points[i], bound_ring(k), all),
-                    p.normals[i],
-                )
+            .flat_map_iter(|i| {
+                let (x, n) = (p.control_points[i], p.normals[i]);
+                grid_v(x, nc, &bound_node, &all_nodes0)
+                    .into_iter()
+                    .map(move |v| dot(v, n))
             })
             .collect();
-        let wake_normal: Vec<Vec<f64>> = (0..wake_rows)
+        // Per control point, then rows outermost: W_r[i ns + j].
+        let by_target: Vec<Vec<V3>> = (0..m)
             .into_par_iter()
+            .map(|i| grid_v(p.control_points[i], wake_rows, &wnode, &all_nodes0))
+            .collect();
+        let wake_normal: Vec<Vec<f64>> = (0..wake_rows)
             .map(|r| {
                 (0..m * ns)
                     .map(|q| {
                         let (i, j) = (q / ns, q % ns);
-                        dot(
-                            ring_v(p.control_points[i], wake_ring(r, j), all),
-                            p.normals[i],
-                        )
+                        dot(by_target[i][r * ns + j], p.normals[i])
                     })
                     .collect()
             })
             .collect();
+        drop(by_target);
         // Steady state: A Γ + Σ_r W_r Γ_TE = −V∞·n.
         let mut a = aic.clone();
         for w in &wake_normal {
@@ -330,23 +341,25 @@ impl FrequencyUvlm {
         out.mid_v0 = v0;
         if out.gamma0.iter().any(|g| *g != 0.0) {
             let mids = out.midpoints();
-            let all = &out.all_nodes0;
             out.mid_bound = Arc::new(
-                (0..mids.len() * m)
-                    .into_par_iter()
-                    .map(|q| ring_v(mids[q / m], bound_ring(q % m), all))
+                mids.par_iter()
+                    .flat_map_iter(|&x| grid_v(x, nc, &bound_node, &out.all_nodes0))
                     .collect(),
             );
+            let by_target: Vec<Vec<V3>> = mids
+                .par_iter()
+                .map(|&x| grid_v(x, wake_rows, &wnode, &out.all_nodes0))
+                .collect();
             out.mid_wake = Arc::new(
                 (0..wake_rows)
-                    .into_par_iter()
                     .map(|r| {
                         (0..mids.len() * ns)
-                            .map(|q| ring_v(mids[q / ns], wake_ring(r, q % ns), all))
+                            .map(|q| by_target[q / ns][r * ns + q % ns])
                             .collect()
                     })
                     .collect(),
             );
+            let all = &out.all_nodes0;
             let targets: Vec<V3> = p.control_points.iter().chain(&mids).copied().collect();
             let segs: Vec<NetSegment> = out
                 .net_segments

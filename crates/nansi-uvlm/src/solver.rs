@@ -11,13 +11,13 @@
 //! 3. `advance_wake` convects the wake nodes over `dt` (free or prescribed) and sheds a new ring
 //!    row with the current trailing-edge circulations (Kutta condition).
 
-use crate::biot_savart::{segment_velocity, RingGrid, VortexCore};
+use crate::biot_savart::{RingEdges, RingGrid, VortexCore};
 use crate::error::{count, finite, invalid, positive, Result, UvlmError};
 use crate::flow::FlowField;
 use crate::induction::InductionParams;
 use crate::lattice::{Lattice, PanelGeometry};
 use crate::loads::Loads;
-use crate::vec3::{add, cross, dot, lerp, mirror_y, norm, scale, sub, V3};
+use crate::vec3::{add, cross, dot, lerp, norm, scale, sub, V3};
 use crate::wake::{Wake, WakeModel};
 use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::Mat;
@@ -309,39 +309,35 @@ impl Uvlm {
         Ok(())
     }
 
-    /// Unit-circulation segments of bound ring `k`, mirror images included with symmetry.
-    fn ring_segments(&self, k: usize) -> impl Iterator<Item = (V3, V3, f64)> + '_ {
-        let (i, j) = (k / self.panels.ns, k % self.panels.ns);
-        let p = &self.panels;
-        let n = [
-            p.ring_node(i, j),
-            p.ring_node(i, j + 1),
-            p.ring_node(i + 1, j + 1),
-            p.ring_node(i + 1, j),
-        ];
-        let sym = self.params.symmetry;
-        (0..4).flat_map(move |e| {
-            let (a, b) = (n[e], n[(e + 1) % 4]);
-            let img = sym.then(|| (mirror_y(a), mirror_y(b), -1.0));
-            std::iter::once((a, b, 1.0)).chain(img)
-        })
-    }
-
     /// Influence-matrix entries `A_ij` (Eq. 10): normal velocity at control point i of ring j
     /// with unit circulation.
     fn build_aic(&self) -> Vec<f64> {
         let m = self.lattice.panel_count();
         let (model, rc) = (self.params.core.model, self.core_radius_m);
+        let p = &self.panels;
         let mut a = vec![0.0; m * m];
         a.par_chunks_mut(m).enumerate().for_each(|(i, row)| {
-            let (cp, n) = (self.panels.control_points[i], self.panels.normals[i]);
-            for (j, aij) in row.iter_mut().enumerate() {
-                *aij = self.ring_segments(j).fold(0.0, |s, (p0, p1, g)| {
-                    s + dot(segment_velocity(cp, p0, p1, g, model, rc), n)
-                });
+            let (cp, n) = (p.control_points[i], p.normals[i]);
+            let node = |i: usize, j: usize| p.ring_node(i, j);
+            let edges = RingEdges::new(cp, p.nc, p.ns, node, model, rc, self.params.symmetry);
+            for (k, aij) in row.iter_mut().enumerate() {
+                *aij = self.normal_sum(&edges, k / p.ns, k % p.ns, n);
             }
         });
         a
+    }
+
+    /// Normal velocity `n · v` of ring `(i, j)` of `edges`, summed edge by edge (own, then
+    /// image with symmetry).
+    fn normal_sum(&self, edges: &RingEdges, i: usize, j: usize, n: V3) -> f64 {
+        edges.ring(i, j).iter().fold(0.0, |s, [own, image]| {
+            let s = s + dot(*own, n);
+            if self.params.symmetry {
+                s + dot(*image, n)
+            } else {
+                s
+            }
+        })
     }
 
     fn factor(m: usize, a: &[f64]) -> PartialPivLu<f64> {
@@ -597,22 +593,13 @@ impl Uvlm {
             self.core_radius_m,
             self.params.symmetry,
         );
-        for j in 0..ns {
-            let n = [te[j], te[j + 1], far[j + 1], far[j]];
-            for i in 0..m {
-                let (cp, nrm) = (self.panels.control_points[i], self.panels.normals[i]);
-                let mut s = 0.0;
-                for e in 0..4 {
-                    let (p0, p1) = (n[e], n[(e + 1) % 4]);
-                    s += dot(segment_velocity(cp, p0, p1, 1.0, model, rc), nrm);
-                    if sym {
-                        s += dot(
-                            segment_velocity(cp, mirror_y(p0), mirror_y(p1), -1.0, model, rc),
-                            nrm,
-                        );
-                    }
-                }
-                a[i * m + (nc - 1) * ns + j] += s;
+        // The steady wake: one row of rings from the trailing edge to the far nodes.
+        let wake_node = |i: usize, j: usize| if i == 0 { te[j] } else { far[j] };
+        for i in 0..m {
+            let (cp, nrm) = (self.panels.control_points[i], self.panels.normals[i]);
+            let edges = RingEdges::new(cp, 1, ns, wake_node, model, rc, sym);
+            for j in 0..ns {
+                a[i * m + (nc - 1) * ns + j] += self.normal_sum(&edges, 0, j, nrm);
             }
         }
         let lu = Self::factor(m, &a);
