@@ -25,8 +25,9 @@
 //! shape, and choosing anew at each iterate hopped between them.
 //!
 //! **Sweep.** At each speed: the static aeroelastic equilibrium at the fixed root angle
-//! (warm-started from the previous speed; its steady wake has the same length as the linear
-//! model's) or the flexible trim to 1 g, the linearisation, and each tracked mode from its
+//! (warm-started from the last one found, and solved while the previous speed is linearised;
+//! its steady wake has the same length as the linear model's) or the flexible trim to 1 g, the
+//! linearisation, and each tracked mode from its
 //! previous eigenvalue, selected by the modal assurance criterion (MAC) of the beam
 //! displacements and rotations against the previous speed's shape; two tracks that land on one
 //! eigenvalue are separated (the better-correlated keeps it, the other is solved again among
@@ -50,6 +51,7 @@ use nansi_beam::{BeamState, EigenPair, EigenSettings, Linearization};
 use nansi_uvlm::frequency::{PreparedMotions, SurfaceMotion, C3};
 use nansi_uvlm::{Freestream, FrequencyUvlm};
 use rayon::prelude::*;
+use std::sync::Mutex;
 
 /// Complex nodal load amplitude: force \[N\], then moment \[N m\], global.
 pub type C6 = [c64; 6];
@@ -940,7 +942,9 @@ pub struct ModeShape {
 }
 
 /// Where the time of a sweep went \[s\] (wall time; the crossing refinement's own
-/// equilibria, linearisations and eigenvalues are counted in the first three too).
+/// equilibria, linearisations and eigenvalues are counted in the first three too). The next
+/// speed's equilibrium is solved beside a speed's linearisation and eigenvalues, so the first
+/// three can add up to more than the total.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct SweepTiming {
     /// Nonlinear static aeroelastic equilibria.
@@ -995,6 +999,19 @@ struct SpeedPoint {
     vacuum_rad_s: Vec<f64>,
 }
 
+/// The static aeroelastic equilibrium (or trim) at one speed, with what its linearisation needs.
+struct Equilibrium {
+    speed: f64,
+    freestream: Freestream,
+    state: BeamState,
+    /// The model with the trimmed attitude's gravity (level flight turns it); `None`: as given.
+    trimmed: Option<AeroelasticModel>,
+    /// Wall time of the solution \[s\].
+    seconds: f64,
+}
+
+type Linearised = (BeamState, CoupledLinearisation, ModalBasis);
+
 struct Sweep<'a> {
     model: AeroelasticModel,
     settings: &'a FlutterSettings,
@@ -1003,8 +1020,8 @@ struct Sweep<'a> {
     /// round-off (e.g. a symmetric wing at zero incidence without gravity stays undeformed at
     /// every speed). Equal displacements and rotations mean equal strains, hence equal internal
     /// forces, so K and M are the same.
-    cache: std::cell::RefCell<Option<(BeamState, CoupledLinearisation, ModalBasis)>>,
-    timing: std::cell::Cell<SweepTiming>,
+    cache: Mutex<Option<Linearised>>,
+    timing: Mutex<SweepTiming>,
 }
 
 impl Sweep<'_> {
@@ -1014,18 +1031,17 @@ impl Sweep<'_> {
             .max(1.0) as usize
     }
 
-    /// Equilibrium, linearisation and basis at `speed`.
-    fn linearise(
-        &self,
-        speed: f64,
-        start: Option<&BeamState>,
-    ) -> Result<(BeamState, CoupledLinearisation, ModalBasis)> {
-        let dt = self.model.map.mean_chord_m() / (self.model.map.chordwise_panels() as f64 * speed);
-        let rows = self.wake_rows();
-        let wake_length_m = Some(rows as f64 * speed * dt);
+    /// Time step of the linear aerodynamics at `speed`: one chordwise panel per step.
+    fn dt(&self, speed: f64) -> f64 {
+        self.model.map.mean_chord_m() / (self.model.map.chordwise_panels() as f64 * speed)
+    }
+
+    /// The equilibrium at `speed`, warm-started from `start`; its steady wake has the length of
+    /// the linear model's.
+    fn equilibrium(&self, speed: f64, start: Option<&BeamState>) -> Result<Equilibrium> {
         let t0 = std::time::Instant::now();
-        let mut trimmed_model = None;
-        let (fs, state) = match &self.settings.trim {
+        let wake_length_m = Some(self.wake_rows() as f64 * speed * self.dt(speed));
+        let (freestream, state, trimmed) = match &self.settings.trim {
             Some(ts) => {
                 let ts = TrimSettings {
                     flexible: true,
@@ -1039,13 +1055,12 @@ impl Sweep<'_> {
                 let eq = r.equilibrium.ok_or_else(|| {
                     AeroelasticError::invalid("trim.flexible", "no flexible equilibrium")
                 })?;
-                // Linearised with the gravity of the trimmed attitude (level flight turns it).
                 let mut m = self.model.clone();
                 m.beam.gravity = Vector3::from(r.gravity_m_s2);
-                trimmed_model = Some(m);
                 (
                     Freestream::from_alpha(speed, r.alpha_trim_deg.to_radians())?,
                     eq.state,
+                    Some(m),
                 )
             }
             None => {
@@ -1060,45 +1075,51 @@ impl Sweep<'_> {
                     let beam = &self.settings.statics.beam;
                     nansi_beam::solve_static(&self.model.beam, beam, None)?.0
                 };
-                (fs, state)
+                (fs, state, None)
             }
         };
-        let model = trimmed_model.as_ref().unwrap_or(&self.model);
-        let t1 = std::time::Instant::now();
-        let mut tm = self.timing.get();
-        tm.equilibrium_s += (t1 - t0).as_secs_f64();
-        self.timing.set(tm);
-        let done = |tm: &std::cell::Cell<SweepTiming>| {
-            let mut t = tm.get();
-            t.linearisation_s += t1.elapsed().as_secs_f64();
-            tm.set(t);
-        };
-        if let Some((st, lin, basis)) = self.cache.borrow().as_ref() {
-            if same_state(st, &state, self.model.beam.mesh.length()) {
-                if let Some(l) = lin.at_speed(fs.velocity_m_s, dt) {
+        Ok(Equilibrium {
+            speed,
+            freestream,
+            state,
+            trimmed,
+            seconds: t0.elapsed().as_secs_f64(),
+        })
+    }
+
+    /// Linearisation and basis about `eq`.
+    fn linearise(&self, eq: Equilibrium) -> Result<Linearised> {
+        let t0 = std::time::Instant::now();
+        let done =
+            || self.timing.lock().expect("timing").linearisation_s += t0.elapsed().as_secs_f64();
+        let (dt, fs) = (self.dt(eq.speed), eq.freestream.velocity_m_s);
+        if let Some((st, lin, basis)) = self.cache.lock().expect("cache").as_ref() {
+            if same_state(st, &eq.state, self.model.beam.mesh.length()) {
+                if let Some(l) = lin.at_speed(fs, dt) {
                     let b = basis.clone();
-                    done(&self.timing);
-                    return Ok((state, l, b));
+                    done();
+                    return Ok((eq.state, l, b));
                 }
             }
         }
+        let model = eq.trimmed.as_ref().unwrap_or(&self.model);
         let lin =
-            CoupledLinearisation::new(model, &state, fs.velocity_m_s, self.density, dt, rows)?;
+            CoupledLinearisation::new(model, &eq.state, fs, self.density, dt, self.wake_rows())?;
         let basis = ModalBasis::new(&lin, self.settings.modes)?;
-        *self.cache.borrow_mut() = Some((state.clone(), lin.clone(), basis.clone()));
-        done(&self.timing);
-        Ok((state, lin, basis))
+        *self.cache.lock().expect("cache") = Some((eq.state.clone(), lin.clone(), basis.clone()));
+        done();
+        Ok((eq.state, lin, basis))
     }
 
-    /// The tracked modes at `speed`, continued from `prev` (eigenvalues and shapes): all of
+    /// The tracked modes about `eq`, continued from `prev` (eigenvalues and shapes): all of
     /// them, or with `only` just that one (the others keep `prev`'s values).
     fn point(
         &self,
-        speed: f64,
+        eq: Equilibrium,
         prev: Option<&SpeedPoint>,
         only: Option<usize>,
     ) -> Result<SpeedPoint> {
-        let (state, lin, basis) = self.linearise(speed, prev.map(|p| &p.state))?;
+        let (state, lin, basis) = self.linearise(eq)?;
         let t0 = std::time::Instant::now();
         let s = self.settings;
         let xs = basis.columns();
@@ -1136,14 +1157,19 @@ impl Sweep<'_> {
             one_to_one(&mut modes, &tracks, solve)?;
         }
         let vacuum_rad_s = (0..s.modes).map(|j| basis.eigenvalues[2 * j].im).collect();
-        let mut tm = self.timing.get();
-        tm.eigenvalues_s += t0.elapsed().as_secs_f64();
-        self.timing.set(tm);
+        self.timing.lock().expect("timing").eigenvalues_s += t0.elapsed().as_secs_f64();
         Ok(SpeedPoint {
             state,
             modes,
             vacuum_rad_s,
         })
+    }
+
+    /// Equilibrium and tracked modes at `speed`, warm-started and continued from `prev`.
+    fn point_at(&self, speed: f64, prev: &SpeedPoint, only: Option<usize>) -> Result<SpeedPoint> {
+        let eq = self.equilibrium(speed, Some(&prev.state))?;
+        self.timing.lock().expect("timing").equilibrium_s += eq.seconds;
+        self.point(eq, Some(prev), only)
     }
 
     /// Regula falsi (Illinois) on the growth rate of mode `j` between two converged speeds.
@@ -1163,7 +1189,7 @@ impl Sweep<'_> {
         let mut side = 0;
         for _ in 0..60 {
             let v = (va * gb - vb * ga) / (gb - ga);
-            let p = self.point(v, Some(&near), Some(j))?;
+            let p = self.point_at(v, &near, Some(j))?;
             let g = p.modes[j].eigenvalue.re;
             let small = g.abs() <= 1e-13 * p.modes[j].eigenvalue.norm();
             if (vb - va).abs() < self.settings.crossing_tolerance * v || small {
@@ -1268,13 +1294,14 @@ pub fn flutter_sweep(
         model: m,
         settings,
         density,
-        cache: std::cell::RefCell::new(None),
-        timing: std::cell::Cell::new(SweepTiming::default()),
+        cache: Mutex::new(None),
+        timing: Mutex::new(SweepTiming::default()),
     };
     let start = std::time::Instant::now();
     let mut crossings_s = 0.0;
     let nm = settings.modes;
-    let ns = settings.speeds_m_s.len();
+    let speeds = &settings.speeds_m_s;
+    let ns = speeds.len();
     let mut modes = vec![
         TrackedMode {
             frequency_rad_s: vec![None; ns],
@@ -1288,8 +1315,29 @@ pub fn flutter_sweep(
     let mut crossings = Vec::new();
     let mut flutter_mode: Option<ModeShape> = None;
     let mut last: Option<(f64, SpeedPoint)> = None;
-    for (k, &v) in settings.speeds_m_s.iter().enumerate() {
-        let p = match sweep.point(v, last.as_ref().map(|l| &l.1), None) {
+    let mut pending = Some(sweep.equilibrium(speeds[0], None));
+    let mut warm: Option<BeamState> = None;
+    for (k, &v) in speeds.iter().enumerate() {
+        let eq = pending
+            .take()
+            .expect("each speed's equilibrium is solved before it");
+        if let Ok(e) = &eq {
+            sweep.timing.lock().expect("timing").equilibrium_s += e.seconds;
+            warm = Some(e.state.clone());
+        }
+        // The next speed's equilibrium (warm-started from the last one found) is solved while
+        // this one is linearised and its eigenvalues found.
+        let prev = last.as_ref().map(|l| &l.1);
+        let (point, next) = rayon::join(
+            || eq.and_then(|e| sweep.point(e, prev, None)),
+            || {
+                speeds
+                    .get(k + 1)
+                    .map(|&v1| sweep.equilibrium(v1, warm.as_ref()))
+            },
+        );
+        pending = next;
+        let p = match point {
             Ok(p) => p,
             Err(e) => {
                 failures.push(SpeedFailure {
@@ -1360,7 +1408,7 @@ pub fn flutter_sweep(
     let timing = SweepTiming {
         crossings_s,
         total_s: start.elapsed().as_secs_f64(),
-        ..sweep.timing.get()
+        ..*sweep.timing.lock().expect("timing")
     };
     Ok(FlutterResult {
         speeds_m_s: settings.speeds_m_s.clone(),

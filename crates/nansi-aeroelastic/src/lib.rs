@@ -67,5 +67,7 @@ pub use flutter::{
 pub use map::{AeroMap, SpanFunction, WingSpec};
 pub use model::AeroelasticModel;
 pub use relaxation::Acceleration;
-pub use statics::{solve_rigid, solve_static_aeroelastic, StaticAeroResult, StaticAeroSettings};
+pub use statics::{
+    solve_rigid, solve_static_aeroelastic, StaticAeroResult, StaticAeroSettings, STALL_ITERATIONS,
+};
 pub use trim::{trim, TrimResult, TrimSettings};

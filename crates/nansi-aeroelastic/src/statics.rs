@@ -30,7 +30,10 @@ pub struct StaticAeroSettings {
     /// the loads, is below this \[-\]. Default 1e-9: the lift is then good to about ten digits,
     /// enough for a trim to 1e-8 on top of it.
     pub tolerance: f64,
-    /// Iterations before giving up. Default 100 (Aitken usually needs 5–20).
+    /// Iterations before giving up. Default 100 (Aitken usually needs 5–20). The iteration
+    /// also gives up earlier, after [`STALL_ITERATIONS`] without a new lowest residual: where
+    /// no equilibrium is found (a wing past its structural limit) it stalls, and a speed sweep
+    /// should not spend the whole budget on every such speed.
     pub max_iterations: usize,
     /// Update of the load iterate. Default IQN-ILS (measured on the HALE wing at 7°: 10
     /// iterations against Aitken's 16).
@@ -84,6 +87,12 @@ impl StaticAeroSettings {
         Ok(())
     }
 }
+
+/// Fixed-point iterations without a new lowest residual after which the equilibrium is given
+/// up ([`StaticAeroSettings::max_iterations`]). IQN-ILS and Aitken reach a new lowest residual
+/// every few iterations while they converge; on the HALE wing past its limit (24 m/s at 4°,
+/// the tip 24 m up) the residual settles at 1e-2 with no new lowest after the 26th iteration.
+pub const STALL_ITERATIONS: usize = 30;
 
 /// A static aeroelastic equilibrium.
 #[derive(Clone, Debug)]
@@ -202,6 +211,8 @@ pub fn solve_static_aeroelastic(
     let mut acc = Accelerator::new(settings.acceleration, settings.relaxation, chord);
     let mut history = Vec::new();
     let mut beam_iterations = 0;
+    // The lowest residual so far and its iteration.
+    let mut lowest = (f64::INFINITY, 0);
     for it in 1..=settings.max_iterations {
         let (st, n) = beam_solve(model, state.as_ref(), &settings.beam, &f)?;
         beam_iterations += n;
@@ -234,6 +245,15 @@ pub fn solve_static_aeroelastic(
                 residual: res,
                 tip_change_m,
                 residual_history: history,
+            });
+        }
+        if res < lowest.0 {
+            lowest = (res, it);
+        } else if it - lowest.1 >= STALL_ITERATIONS {
+            return Err(AeroelasticError::NoConvergence {
+                analysis: "static aeroelastic equilibrium (stalled)",
+                iterations: it,
+                residual: res,
             });
         }
         f = acc.update(&f, &ft);

@@ -137,3 +137,33 @@ fn static_and_time_marched_equilibria_agree() {
     assert_eq!(sum.nonconverged_steps, 0);
     assert!(e < 1e-2);
 }
+
+/// Where no equilibrium is found (the shipped hale-flutter case at 24 m/s: a fixed 4° in level
+/// flight, gravity perpendicular to the freestream; its sweep finds them up to 23 m/s) the fixed
+/// point settles at a residual of about 1e-2 with the tip some 24 m up. It must give up once 30
+/// iterations bring no lower residual, well before the 100 allowed, and say so; at 18 m/s the
+/// same settings converge.
+#[test]
+fn equilibrium_past_the_structural_limit_stalls_and_gives_up_early() {
+    let mut model = common::hale_graded(16, 8, 4, 1);
+    let a = 4f64.to_radians();
+    model.beam.gravity = nalgebra::Vector3::new(a.sin(), 0.0, -a.cos()) * common::G;
+    let s = StaticAeroSettings::default();
+    let at = |v: f64| Freestream::from_alpha(v, 4f64.to_radians()).unwrap();
+    let ok = solve_static_aeroelastic(&model, &at(18.0), &s, None).unwrap();
+    assert!(ok.iterations < 30, "{} iterations at 18 m/s", ok.iterations);
+    let err = solve_static_aeroelastic(&model, &at(24.0), &s, None).unwrap_err();
+    println!("24 m/s: {err}");
+    match err {
+        nansi_aeroelastic::AeroelasticError::NoConvergence {
+            analysis,
+            iterations,
+            residual,
+        } => {
+            assert!(analysis.contains("stalled"), "{analysis}");
+            assert!(iterations < s.max_iterations, "{iterations} iterations");
+            assert!(residual > 1e-3, "residual {residual}");
+        }
+        e => panic!("expected no convergence, got {e}"),
+    }
+}
