@@ -304,6 +304,28 @@ fn goland_flutter_speed_and_frequency() {
     assert!(eo.abs() < 0.03, "flutter frequency {om} rad/s");
 }
 
+/// Peer code at the same lattice: SHARPy's own Goland flutter test
+/// (`tests/linear/goland_wing/test_goland_flutter.py` of ImperialCollegeLondon/sharpy: M = 16
+/// chordwise, N = 32 spanwise panels over both halves, i.e. 16 uniform strips on the semispan,
+/// a wake of 10 chords, ρ = 1.02) expects 166 m/s "at current discretisation" and accepts 1 %;
+/// its linear UVLM is discrete-time, like this one. Here the same lattice without gravity
+/// (SHARPy's case droops under it at zero incidence). Agreement at this lattice, with both
+/// codes below the mesh limit of about 171 m/s, says the literature's 163.8–165 m/s are values
+/// of lattices of this size.
+#[test]
+fn goland_flutter_matches_sharpy_at_its_lattice() {
+    let (v, om) = goland_flutter(16, 16, 10.0, Spacing::Uniform);
+    let e = (v - 166.0) / 166.0;
+    report(
+        "Goland wing flutter speed, ρ = 1.02, 16 uniform x 16 panels, wake 10 chords (SHARPy's test lattice)",
+        "SHARPy test_goland_flutter: 166 m/s at this lattice, its tolerance 1 %",
+        &format!("{v:.2} m/s, {om:.2} rad/s"),
+        &format!("{:+.2} %", 100.0 * e),
+        "goland_flutter_matches_sharpy_at_its_lattice",
+    );
+    assert!(e.abs() < 0.01, "flutter speed {v} m/s");
+}
+
 /// The shipped example's lattice (16 strips graded toward the tip x 16 chordwise) is converged:
 /// within 1 % of twice the chordwise panels and within 0.2 % of half the strips (uniform strips
 /// move the flutter speed by 1.8 % from 16 to 32).
