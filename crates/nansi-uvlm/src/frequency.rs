@@ -30,7 +30,7 @@
 //!
 //! Units SI: positions m, velocities m/s, circulation m²/s, forces N, `s` 1/s.
 
-use crate::biot_savart::{segment_velocity_gradient, CoreModel, RingEdges};
+use crate::biot_savart::{segment_velocity, segment_velocity_gradient, CoreModel, RingEdges};
 use crate::error::{count, finite_points, invalid, positive, Result, UvlmError};
 use crate::lattice::Lattice;
 use crate::solver::UvlmParams;
@@ -38,7 +38,6 @@ use crate::vec3::{add, cross, dot, lerp, norm, scale, sub, V3};
 use faer::c64;
 use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::Mat;
-use num_dual::{Dual64, DualNum};
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -334,9 +333,7 @@ impl FrequencyUvlm {
             wake_jac: Arc::default(),
             wake_only: Arc::default(),
         };
-        let nodes: Vec<[f64; 3]> = out.nodes0.clone();
-        let wake: Vec<[f64; 3]> = out.all_nodes0[nr..].to_vec();
-        let (_, f0, v0) = out.steady_terms::<f64>(&nodes, &wake, false);
+        let (f0, v0) = out.steady_terms();
         out.forces0 = f0;
         out.mid_v0 = v0;
         if out.gamma0.iter().any(|g| *g != 0.0) {
@@ -485,128 +482,229 @@ impl FrequencyUvlm {
             .collect()
     }
 
-    /// Boundary-condition normal velocity `(V∞ + v_ind)·n` at each control point, the steady
-    /// Kutta–Joukowski panel forces and the velocities at the load-segment midpoints, all at
-    /// fixed Γ₀, as functions of the lattice nodes and the wake node rows 1..=R. Generic over
-    /// the scalar so that dual numbers give its exact directional derivative. With `held_wake`
-    /// the wake nodes do not move and the segments that lie in the wake alone enter through
-    /// their tabulated velocity and gradient at each target (`wake_only`).
-    fn steady_terms<T: DualNum<Primitive = f64> + Copy>(
+    /// The ring lattice's nodes (a quarter panel behind the panel lattice's, the trailing row a
+    /// quarter panel behind the trailing edge) and the control points, from the panel lattice
+    /// nodes: linear maps, so the same for positions (`P` = [`V3`]) and motions (`P` = [`C3`]).
+    fn ring_and_control_points<P: Copy>(
         &self,
-        nodes: &[[T; 3]],
-        wake: &[[T; 3]],
-        held_wake: bool,
-    ) -> (Vec<T>, Vec<[T; 3]>, Vec<[T; 3]>) {
+        nodes: &[P],
+        lerp: impl Fn(P, P, f64) -> P,
+        mid: impl Fn(P, P) -> P,
+    ) -> (Vec<P>, Vec<P>) {
         let (nc, ns) = (self.nc, self.ns);
         let at = |i: usize, j: usize| nodes[i * (ns + 1) + j];
-        let mut all: Vec<[T; 3]> = Vec::with_capacity(self.all_nodes0.len());
+        let mut ring = Vec::with_capacity((nc + 1) * (ns + 1));
         for i in 0..=nc {
             for j in 0..=ns {
-                all.push(if i < nc {
-                    g_lerp(at(i, j), at(i + 1, j), 0.25)
+                ring.push(if i < nc {
+                    lerp(at(i, j), at(i + 1, j), 0.25)
                 } else {
-                    g_lerp(at(nc, j), at(nc - 1, j), -0.25)
+                    lerp(at(nc, j), at(nc - 1, j), -0.25)
                 });
             }
         }
-        all.extend_from_slice(wake);
-        let fs = self.freestream.map(T::from);
-        let nr = (nc + 1) * (ns + 1);
-        let tabulated = held_wake && !self.wake_only.is_empty();
-        let induced = |t: usize, x: [T; 3]| {
-            let mut v = fs;
-            if tabulated {
-                let (v0, g) = &self.wake_only[t];
-                let dx: [T; 3] = std::array::from_fn(|c| x[c] - T::from(x[c].re()));
-                for (row, vr) in v.iter_mut().enumerate() {
-                    *vr += T::from(v0[row])
-                        + dx[0] * g[3 * row]
-                        + dx[1] * g[3 * row + 1]
-                        + dx[2] * g[3 * row + 2];
-                }
+        let mut cps = Vec::with_capacity(nc * ns);
+        for i in 0..nc {
+            for j in 0..ns {
+                let a = lerp(at(i, j), at(i + 1, j), 0.75);
+                let b = lerp(at(i, j + 1), at(i + 1, j + 1), 0.75);
+                // As the lattice places it (crate::lattice::PanelGeometry).
+                let f = self.control_fractions[j];
+                cps.push(if f == 0.5 { mid(a, b) } else { lerp(a, b, f) });
             }
-            for s in &self.net_segments {
-                if tabulated && s.a >= nr && s.b >= nr {
-                    continue;
-                }
-                let (mut a, mut b) = (all[s.a], all[s.b]);
-                if s.mirror {
+        }
+        (ring, cps)
+    }
+
+    /// The two diagonals of panel `(i, j)`, whose cross product is along its normal.
+    fn diagonals<P: Copy>(
+        &self,
+        nodes: &[P],
+        i: usize,
+        j: usize,
+        sub: impl Fn(P, P) -> P,
+    ) -> (P, P) {
+        let at = |i: usize, j: usize| nodes[i * (self.ns + 1) + j];
+        (
+            sub(at(i + 1, j + 1), at(i, j)),
+            sub(at(i, j + 1), at(i + 1, j)),
+        )
+    }
+
+    /// Load-segment midpoints and panel normals of the lattice with nodes `nodes`, and every
+    /// node of the steady vortex system (ring nodes, then the wake's).
+    fn steady_geometry(&self, nodes: &[V3]) -> (Vec<V3>, Vec<V3>, Vec<V3>) {
+        let (ring, cps) = self.ring_and_control_points(nodes, lerp, |a, b| scale(add(a, b), 0.5));
+        let nr = ring.len();
+        let mut all = ring;
+        all.extend_from_slice(&self.all_nodes0[nr..]);
+        let mids = self
+            .load_segments
+            .iter()
+            .map(|s| lerp(all[s.a], all[s.b], 0.5))
+            .collect();
+        (cps, mids, all)
+    }
+
+    /// The steady panel forces (Kutta–Joukowski at fixed Γ₀) and the steady velocities
+    /// (freestream + induced) at the load-segment midpoints.
+    fn steady_terms(&self) -> (Vec<V3>, Vec<V3>) {
+        let (_, mids, all) = self.steady_geometry(&self.nodes0);
+        let m = self.nc * self.ns;
+        let mut force = vec![[0.0; 3]; m];
+        let mut vmid = Vec::with_capacity(self.load_segments.len());
+        for (s, x) in self.load_segments.iter().zip(&mids) {
+            let mut v = self.freestream;
+            for g in &self.net_segments {
+                let (mut a, mut b) = (all[g.a], all[g.b]);
+                if g.mirror {
                     a[1] = -a[1];
                     b[1] = -b[1];
                 }
-                v = g_add(v, g_segment_velocity(x, a, b, s.gamma, self.core, self.rc));
+                v = add(v, segment_velocity(*x, a, b, g.gamma, self.core, self.rc));
             }
-            v
-        };
-        let m = nc * ns;
-        let mut bc = Vec::with_capacity(m);
-        for i in 0..nc {
-            for j in 0..ns {
-                let a = g_lerp(at(i, j), at(i + 1, j), 0.75);
-                let b = g_lerp(at(i, j + 1), at(i + 1, j + 1), 0.75);
-                // As the lattice places it (crate::lattice::PanelGeometry).
-                let f = self.control_fractions[j];
-                let cp = if f == 0.5 {
-                    g_scale(g_add(a, b), 0.5)
-                } else {
-                    g_lerp(a, b, f)
-                };
-                let c = g_cross(
-                    g_sub(at(i + 1, j + 1), at(i, j)),
-                    g_sub(at(i, j + 1), at(i + 1, j)),
-                );
-                let n = g_scale_t(c, g_dot(c, c).sqrt().recip());
-                bc.push(g_dot(induced(i * ns + j, cp), n));
-            }
-        }
-        let mut force = vec![[T::from(0.0); 3]; m];
-        let mut vmid = Vec::with_capacity(self.load_segments.len());
-        for (q, s) in self.load_segments.iter().enumerate() {
-            let (a, b) = (all[s.a], all[s.b]);
-            let v = induced(m + q, g_lerp(a, b, 0.5));
             vmid.push(v);
             let net: f64 = s.net.iter().map(|(k, c)| c * self.gamma0[*k]).sum();
             if net == 0.0 {
                 continue;
             }
-            let f = g_scale(g_cross(v, g_sub(b, a)), self.rho * net);
+            let f = scale(cross(v, sub(all[s.b], all[s.a])), self.rho * net);
             for (k, w) in &s.share {
-                force[*k] = g_add(force[*k], g_scale(f, *w));
+                force[*k] = add(force[*k], scale(f, *w));
             }
         }
-        (bc, force, vmid)
+        (force, vmid)
     }
 
-    /// Directional derivative of [`Self::steady_terms`] for complex node displacements `dx`
-    /// with the wake held: real and imaginary parts in two passes.
-    fn surface_geometric(&self, dx: &[C3]) -> (Vec<c64>, Vec<C3>) {
-        let ns = self.ns;
-        let nr = (self.nc + 1) * (ns + 1);
-        let wake: Vec<[Dual64; 3]> = self.all_nodes0[nr..]
+    /// The surface's geometric terms for complex node displacements `dxs` (one per motion),
+    /// wake held: the derivative of the boundary-condition normal velocity `(V∞ + v_ind)·n` at
+    /// each control point and of the steady panel forces at fixed Γ₀ along each motion. Each
+    /// segment's end-point Jacobians are evaluated once per target and applied to every motion;
+    /// the segments that lie in the wake alone enter through their tabulated gradient in the
+    /// target's position (`wake_only`).
+    fn surface_geometric(&self, dxs: &[&[C3]]) -> Vec<(Vec<c64>, Vec<C3>)> {
+        let (nc, ns, m) = (self.nc, self.ns, self.nc * self.ns);
+        let nr = (nc + 1) * (ns + 1);
+        let zero = c64::new(0.0, 0.0);
+        let clerp =
+            |a: C3, b: C3, s: f64| -> C3 { std::array::from_fn(|c| a[c] + (b[c] - a[c]) * s) };
+        let cmid = |a: C3, b: C3| -> C3 { std::array::from_fn(|c| (a[c] + b[c]) * 0.5) };
+        let csub = |a: C3, b: C3| -> C3 { std::array::from_fn(|c| a[c] - b[c]) };
+        let (cps, mids, all) = self.steady_geometry(&self.nodes0);
+        // Motions of the ring nodes (the wake's are held) and of the targets.
+        let moved: Vec<(Vec<C3>, Vec<C3>)> = dxs
             .iter()
-            .map(|x| x.map(Dual64::from))
+            .map(|dx| self.ring_and_control_points(dx, clerp, cmid))
             .collect();
-        let part = |pick: fn(c64) -> f64| {
-            let nodes: Vec<[Dual64; 3]> = self
-                .nodes0
-                .iter()
-                .zip(dx)
-                .map(|(x, d)| std::array::from_fn(|c| Dual64::new(x[c], pick(d[c]))))
-                .collect();
-            self.steady_terms::<Dual64>(&nodes, &wake, true)
+        let targets: Vec<V3> = cps.iter().chain(&mids).copied().collect();
+        let target_motion = |k: usize, t: usize| -> C3 {
+            let (ring, dcp) = &moved[k];
+            if t < m {
+                dcp[t]
+            } else {
+                let s = &self.load_segments[t - m];
+                cmid(ring[s.a], ring[s.b])
+            }
         };
-        let (bre, fre, _) = part(|c| c.re);
-        let (bim, fim, _) = part(|c| c.im);
-        (
-            bre.iter()
-                .zip(&bim)
-                .map(|(x, y)| c64::new(x.eps, y.eps))
-                .collect(),
-            fre.iter()
-                .zip(&fim)
-                .map(|(x, y)| std::array::from_fn(|c| c64::new(x[c].eps, y[c].eps)))
-                .collect(),
-        )
+        let node_motion = |k: usize, q: usize| -> C3 {
+            if q < nr {
+                moved[k].0[q]
+            } else {
+                [zero; 3]
+            }
+        };
+        let tabulated = !self.wake_only.is_empty();
+        // Per target: the steady velocity and its derivative along each motion.
+        let dv: Vec<(V3, Vec<C3>)> = targets
+            .par_iter()
+            .enumerate()
+            .map(|(t, &x)| {
+                let dxt: Vec<C3> = (0..dxs.len()).map(|k| target_motion(k, t)).collect();
+                let mut v = self.freestream;
+                let mut d: Vec<C3> = vec![[zero; 3]; dxs.len()];
+                if tabulated {
+                    let (v0, g) = &self.wake_only[t];
+                    v = add(v, *v0);
+                    for (dk, xk) in d.iter_mut().zip(&dxt) {
+                        for (row, dr) in dk.iter_mut().enumerate() {
+                            *dr += xk[0] * g[3 * row]
+                                + xk[1] * g[3 * row + 1]
+                                + xk[2] * g[3 * row + 2];
+                        }
+                    }
+                }
+                for s in &self.net_segments {
+                    if tabulated && s.a >= nr && s.b >= nr {
+                        continue;
+                    }
+                    let (mut a, mut b) = (all[s.a], all[s.b]);
+                    if s.mirror {
+                        a[1] = -a[1];
+                        b[1] = -b[1];
+                    }
+                    let (vs, ja, jb) =
+                        segment_velocity_gradient(x, a, b, s.gamma, self.core, self.rc);
+                    v = add(v, vs);
+                    for (k, dk) in d.iter_mut().enumerate() {
+                        let (mut da, mut db) = (node_motion(k, s.a), node_motion(k, s.b));
+                        if s.mirror {
+                            da[1] = -da[1];
+                            db[1] = -db[1];
+                        }
+                        // v depends on x − a and x − b only.
+                        let (ra, rb) = (csub(da, dxt[k]), csub(db, dxt[k]));
+                        for (row, dr) in dk.iter_mut().enumerate() {
+                            for c in 0..3 {
+                                *dr += ra[c] * ja[row][c] + rb[c] * jb[row][c];
+                            }
+                        }
+                    }
+                }
+                (v, d)
+            })
+            .collect();
+        (0..dxs.len())
+            .map(|k| {
+                let dx = dxs[k];
+                let bc: Vec<c64> = (0..m)
+                    .map(|t| {
+                        let (i, j) = (t / ns, t % ns);
+                        let (d1, d2) = self.diagonals(&self.nodes0, i, j, sub);
+                        let (e1, e2) = self.diagonals(dx, i, j, csub);
+                        let c = cross(d1, d2);
+                        let cn = norm(c);
+                        let n = scale(c, 1.0 / cn);
+                        // δc = δd1 × d2 + d1 × δd2, δn = (δc − n (n·δc)) / |c|.
+                        let dc: C3 =
+                            std::array::from_fn(|q| ccross_r(e1, d2)[q] - ccross_r(e2, d1)[q]);
+                        let ndc = cdot(dc, n);
+                        let dn: C3 = std::array::from_fn(|q| (dc[q] - ndc * n[q]) / cn);
+                        let (v, d) = &dv[t];
+                        cdot(d[k], n) + cdot(dn, *v)
+                    })
+                    .collect();
+                let mut force = vec![[zero; 3]; m];
+                for (q, s) in self.load_segments.iter().enumerate() {
+                    let net: f64 = s.net.iter().map(|(p, c)| c * self.gamma0[*p]).sum();
+                    if net == 0.0 {
+                        continue;
+                    }
+                    let (v, d) = &dv[m + q];
+                    let l = sub(all[s.b], all[s.a]);
+                    let dl = csub(node_motion(k, s.b), node_motion(k, s.a));
+                    // δ(v × l) = δv × l + v × δl.
+                    let f: C3 = std::array::from_fn(|c| {
+                        (ccross_r(d[k], l)[c] - ccross_r(dl, *v)[c]) * (self.rho * net)
+                    });
+                    for (p, w) in &s.share {
+                        for c in 0..3 {
+                            force[*p][c] += f[c] * *w;
+                        }
+                    }
+                }
+                (bc, force)
+            })
+            .collect()
     }
 
     /// Geometric terms of the wake's motion (node row r by `z^{−r} δx_TE`), added to `bc` and
@@ -674,9 +772,13 @@ impl FrequencyUvlm {
                     .zip(&motions[k].displacement)
                     .all(|(a, b)| a.iter().zip(b).all(|(x, y)| *y == x.conj()))
         };
+        let own: Vec<&[C3]> = (0..motions.len())
+            .filter(|&k| !conjugate(k))
+            .map(|k| motions[k].displacement.as_slice())
+            .collect();
+        let mut own = self.surface_geometric(&own).into_iter();
         let own: Vec<Option<(Vec<c64>, Vec<C3>)>> = (0..motions.len())
-            .into_par_iter()
-            .map(|k| (!conjugate(k)).then(|| self.surface_geometric(&motions[k].displacement)))
+            .map(|k| if conjugate(k) { None } else { own.next() })
             .collect();
         let mut surface: Vec<(Vec<c64>, Vec<C3>)> = Vec::with_capacity(motions.len());
         for o in own {
@@ -965,67 +1067,4 @@ fn ccross_r(a: C3, b: V3) -> C3 {
         a[2] * b[0] - a[0] * b[2],
         a[0] * b[1] - a[1] * b[0],
     ]
-}
-
-fn g_add<T: DualNum<Primitive = f64> + Copy>(a: [T; 3], b: [T; 3]) -> [T; 3] {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-fn g_sub<T: DualNum<Primitive = f64> + Copy>(a: [T; 3], b: [T; 3]) -> [T; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-fn g_scale<T: DualNum<Primitive = f64> + Copy>(a: [T; 3], s: f64) -> [T; 3] {
-    [a[0] * s, a[1] * s, a[2] * s]
-}
-fn g_scale_t<T: DualNum<Primitive = f64> + Copy>(a: [T; 3], s: T) -> [T; 3] {
-    [a[0] * s, a[1] * s, a[2] * s]
-}
-fn g_dot<T: DualNum<Primitive = f64> + Copy>(a: [T; 3], b: [T; 3]) -> T {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-fn g_cross<T: DualNum<Primitive = f64> + Copy>(a: [T; 3], b: [T; 3]) -> [T; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-fn g_lerp<T: DualNum<Primitive = f64> + Copy>(a: [T; 3], b: [T; 3], s: f64) -> [T; 3] {
-    g_add(a, g_scale(g_sub(b, a), s))
-}
-
-/// [`segment_velocity`] generic over the scalar (for exact derivatives with dual numbers): the
-/// same formula, core factor and degenerate cases.
-fn g_segment_velocity<T: DualNum<Primitive = f64> + Copy>(
-    p: [T; 3],
-    a: [T; 3],
-    b: [T; 3],
-    gamma: f64,
-    model: CoreModel,
-    rc: f64,
-) -> [T; 3] {
-    let zero = [T::from(0.0); 3];
-    let (r0, r1, r2) = (g_sub(b, a), g_sub(p, a), g_sub(p, b));
-    let l0 = g_dot(r0, r0).sqrt();
-    let c = g_cross(r1, r2);
-    let cn = g_dot(c, c).sqrt();
-    if l0.re() == 0.0 || cn.re() == 0.0 {
-        return zero;
-    }
-    let h = cn / l0;
-    let k = match model {
-        CoreModel::MookCutoff => {
-            if h.re() <= rc {
-                return zero;
-            }
-            T::from(1.0)
-        }
-        CoreModel::LambOseen => {
-            T::from(1.0) - (h * h * (-crate::biot_savart::LAMB_OSEEN_BETA / (rc * rc))).exp()
-        }
-        CoreModel::Vatistas2 => h * h / (h.powi(4) + rc.powi(4)).sqrt(),
-    };
-    let cos1 = g_dot(r0, r1) / (l0 * g_dot(r1, r1).sqrt());
-    let cos2 = g_dot(r0, r2) / (l0 * g_dot(r2, r2).sqrt());
-    let mag = k * (cos1 - cos2) * (gamma / (4.0 * std::f64::consts::PI)) / (h * cn);
-    g_scale_t(c, mag)
 }
