@@ -117,73 +117,172 @@ pub fn segment_velocity(
     model: CoreModel,
     rc: f64,
 ) -> [f64; 3] {
+    match model {
+        CoreModel::MookCutoff => segment_velocity_of::<0>(p, a, b, gamma, rc),
+        CoreModel::LambOseen => segment_velocity_of::<1>(p, a, b, gamma, rc),
+        CoreModel::Vatistas2 => segment_velocity_of::<2>(p, a, b, gamma, rc),
+    }
+}
+
+const fn model_of<const MODEL: u8>() -> CoreModel {
+    match MODEL {
+        0 => CoreModel::MookCutoff,
+        1 => CoreModel::LambOseen,
+        _ => CoreModel::Vatistas2,
+    }
+}
+
+/// [`segment_velocity`] for one core model, branch-free (the degenerate cases select zero at
+/// the end), so that [`segment_velocities`] vectorises it lane by lane with the same results.
+#[inline(always)]
+fn segment_velocity_of<const MODEL: u8>(p: V3, a: V3, b: V3, gamma: f64, rc: f64) -> V3 {
     let r0 = crate::vec3::sub(b, a);
     let r1 = crate::vec3::sub(p, a);
     let r2 = crate::vec3::sub(p, b);
     let l0 = norm(r0);
     let c = cross(r1, r2);
     let cn = norm(c);
-    if l0 == 0.0 || cn == 0.0 {
-        // On the segment's line (or a degenerate segment): zero by symmetry.
-        return [0.0; 3];
-    }
     let h = cn / l0;
-    let k = core_factor(model, h, rc);
-    if k == 0.0 {
-        return [0.0; 3];
-    }
+    let k = core_factor(model_of::<MODEL>(), h, rc);
     let cos1 = dot(r0, r1) / (l0 * norm(r1));
     let cos2 = dot(r0, r2) / (l0 * norm(r2));
     let mag = gamma * k * FOUR_PI_INV / h * (cos1 - cos2);
-    crate::vec3::scale(c, mag / cn)
+    let v = crate::vec3::scale(c, mag / cn);
+    // On the segment's line (or a degenerate segment): zero by symmetry; inside a cut-off core:
+    // zero.
+    if l0 == 0.0 || cn == 0.0 || k == 0.0 {
+        [0.0; 3]
+    } else {
+        v
+    }
 }
 
-/// Velocities \[m/s per unit circulation\] at one point of the edges of a structured
-/// `rows × cols` lattice of rings, each edge evaluated once and shared by the two rings on its
-/// sides: half the segment evaluations of ring by ring, for influence matrices. Reversing a
-/// segment negates [`segment_velocity`] exactly, so summing a ring's edges in its own order
-/// ([`Self::ring`]) gives the ring-by-ring sums bit for bit.
-pub(crate) struct RingEdges {
+/// Straight segments with their circulations, structure-of-arrays, for
+/// [`segment_velocities`].
+#[derive(Debug, Clone, Default)]
+struct SegmentArrays {
+    a: [Vec<f64>; 3],
+    b: [Vec<f64>; 3],
+    gamma: Vec<f64>,
+}
+
+impl SegmentArrays {
+    fn push(&mut self, a: V3, b: V3, gamma: f64) {
+        for c in 0..3 {
+            self.a[c].push(a[c]);
+            self.b[c].push(b[c]);
+        }
+        self.gamma.push(gamma);
+    }
+}
+
+/// [`segment_velocity`] at `p` of every segment of `s`, one per entry of `out`, bit for bit
+/// (the same operations lane by lane).
+#[multiversion(targets(
+    "x86_64+avx512f+avx512vl+avx512dq+avx2+fma+avx",
+    "x86_64+avx2+fma+avx",
+    "aarch64+neon"
+))]
+fn segment_velocities(p: V3, s: &SegmentArrays, model: CoreModel, rc: f64, out: &mut [V3]) {
+    match model {
+        CoreModel::MookCutoff => segment_velocities_of::<0>(p, s, rc, out),
+        CoreModel::LambOseen => segment_velocities_of::<1>(p, s, rc, out),
+        CoreModel::Vatistas2 => segment_velocities_of::<2>(p, s, rc, out),
+    }
+}
+
+#[inline(always)]
+fn segment_velocities_of<const MODEL: u8>(p: V3, s: &SegmentArrays, rc: f64, out: &mut [V3]) {
+    let n = out.len();
+    let [ax, ay, az] = &s.a;
+    let [bx, by, bz] = &s.b;
+    let (ax, ay, az, bx, by, bz) = (&ax[..n], &ay[..n], &az[..n], &bx[..n], &by[..n], &bz[..n]);
+    let g = &s.gamma[..n];
+    for k in 0..n {
+        out[k] =
+            segment_velocity_of::<MODEL>(p, [ax[k], ay[k], az[k]], [bx[k], by[k], bz[k]], g[k], rc);
+    }
+}
+
+/// The edges of a structured `rows × cols` lattice of vortex rings (nodes `node(i, j)`,
+/// `i ≤ rows`, `j ≤ cols`), each edge once, shared by the two rings on its sides: half the
+/// segment evaluations of ring by ring, for influence matrices; with `mirror`, each edge with its
+/// image in `y = 0` of opposite circulation. Reversing a segment negates [`segment_velocity`]
+/// exactly, so summing a ring's edges in its own order ([`RingEdges::ring`]) gives the
+/// ring-by-ring sums bit for bit.
+pub(crate) struct RingLattice {
+    rows: usize,
     cols: usize,
-    /// Edge `(i, j) → (i, j+1)`, `i ≤ rows`: own, mirror image.
-    across: Vec<[V3; 2]>,
-    /// Edge `(i, j) → (i+1, j)`, `j ≤ cols`.
-    along: Vec<[V3; 2]>,
+    mirror: bool,
+    /// Edges `(i, j) → (i, j+1)` row by row, then `(i, j) → (i+1, j)`; then their images.
+    segments: SegmentArrays,
 }
 
-impl RingEdges {
-    /// The edges of the lattice of nodes `node(i, j)` (`i ≤ rows`, `j ≤ cols`) seen from `x`;
-    /// with `mirror`, each with its image in `y = 0` of opposite circulation (zero without).
+impl RingLattice {
     pub(crate) fn new(
-        x: V3,
         rows: usize,
         cols: usize,
         node: impl Fn(usize, usize) -> V3,
-        model: CoreModel,
-        rc: f64,
         mirror: bool,
     ) -> Self {
-        let seg = |a: V3, b: V3| {
-            let own = segment_velocity(x, a, b, 1.0, model, rc);
+        let ends: Vec<(V3, V3)> = (0..=rows)
+            .flat_map(|i| (0..cols).map(move |j| (i, j, i, j + 1)))
+            .chain((0..rows).flat_map(|i| (0..=cols).map(move |j| (i, j, i + 1, j))))
+            .map(|(i0, j0, i1, j1)| (node(i0, j0), node(i1, j1)))
+            .collect();
+        let mut segments = SegmentArrays::default();
+        for (a, b) in &ends {
+            segments.push(*a, *b, 1.0);
+        }
+        if mirror {
             let m = crate::vec3::mirror_y;
-            let image = if mirror {
-                segment_velocity(x, m(a), m(b), -1.0, model, rc)
+            for (a, b) in &ends {
+                segments.push(m(*a), m(*b), -1.0);
+            }
+        }
+        Self {
+            rows,
+            cols,
+            mirror,
+            segments,
+        }
+    }
+
+    /// The unit-circulation velocities \[m/s\] of every edge at `x`, core `model` of radius
+    /// `rc` \[m\].
+    pub(crate) fn at(&self, x: V3, model: CoreModel, rc: f64) -> RingEdges {
+        let mut v = vec![[0.0; 3]; self.segments.gamma.len()];
+        segment_velocities(x, &self.segments, model, rc, &mut v);
+        RingEdges {
+            cols: self.cols,
+            across: (self.rows + 1) * self.cols,
+            edges: if self.mirror { v.len() / 2 } else { v.len() },
+            mirror: self.mirror,
+            v,
+        }
+    }
+}
+
+/// The edge velocities of a [`RingLattice`] at one point.
+pub(crate) struct RingEdges {
+    cols: usize,
+    across: usize,
+    edges: usize,
+    mirror: bool,
+    v: Vec<V3>,
+}
+
+impl RingEdges {
+    /// Own and image velocity of edge `e`.
+    fn edge(&self, e: usize) -> [V3; 2] {
+        [
+            self.v[e],
+            if self.mirror {
+                self.v[self.edges + e]
             } else {
                 [0.0; 3]
-            };
-            [own, image]
-        };
-        Self {
-            cols,
-            across: (0..=rows)
-                .flat_map(|i| (0..cols).map(move |j| (i, j)))
-                .map(|(i, j)| seg(node(i, j), node(i, j + 1)))
-                .collect(),
-            along: (0..rows)
-                .flat_map(|i| (0..=cols).map(move |j| (i, j)))
-                .map(|(i, j)| seg(node(i, j), node(i + 1, j)))
-                .collect(),
-        }
+            },
+        ]
     }
 
     /// The edges of ring `(i, j)` in its order `(i, j) → (i, j+1) → (i+1, j+1) → (i+1, j)`,
@@ -191,11 +290,12 @@ impl RingEdges {
     pub(crate) fn ring(&self, i: usize, j: usize) -> [[V3; 2]; 4] {
         let c = self.cols;
         let neg = |e: [V3; 2]| e.map(|v| v.map(|x| -x));
+        let along = |i: usize, j: usize| self.across + i * (c + 1) + j;
         [
-            self.across[i * c + j],
-            self.along[i * (c + 1) + j + 1],
-            neg(self.across[(i + 1) * c + j]),
-            neg(self.along[i * (c + 1) + j]),
+            self.edge(i * c + j),
+            self.edge(along(i, j + 1)),
+            neg(self.edge((i + 1) * c + j)),
+            neg(self.edge(along(i, j))),
         ]
     }
 }

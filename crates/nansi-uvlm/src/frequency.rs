@@ -30,7 +30,7 @@
 //!
 //! Units SI: positions m, velocities m/s, circulation m²/s, forces N, `s` 1/s.
 
-use crate::biot_savart::{segment_velocity, segment_velocity_gradient, CoreModel, RingEdges};
+use crate::biot_savart::{segment_velocity, segment_velocity_gradient, CoreModel, RingLattice};
 use crate::error::{count, finite_points, invalid, positive, Result, UvlmError};
 use crate::lattice::Lattice;
 use crate::solver::UvlmParams;
@@ -184,28 +184,27 @@ impl FrequencyUvlm {
             }
         };
         let (core, sym) = (params.core.model, params.symmetry);
-        // Every ring of the bound lattice or the wake at `x` (node indices into `all`), its
-        // edges summed in its own order with their images.
-        let grid_v =
-            |x: V3, rows: usize, node: &(dyn Fn(usize, usize) -> usize + Sync), all: &[V3]| {
-                let edges = RingEdges::new(x, rows, ns, |i, j| all[node(i, j)], core, rc, sym);
-                (0..rows * ns)
-                    .map(|k| {
-                        edges
-                            .ring(k / ns, k % ns)
-                            .iter()
-                            .fold([0.0; 3], |v, [own, image]| {
-                                let v = add(v, *own);
-                                if sym {
-                                    add(v, *image)
-                                } else {
-                                    v
-                                }
-                            })
-                    })
-                    .collect::<Vec<V3>>()
-            };
-        let bound_node = |i: usize, j: usize| i * (ns + 1) + j;
+        // Every ring of a lattice at `x`, its edges summed in its own order with their images.
+        let grid_v = |x: V3, rings: &RingLattice, rows: usize| {
+            let edges = rings.at(x, core, rc);
+            (0..rows * ns)
+                .map(|k| {
+                    edges
+                        .ring(k / ns, k % ns)
+                        .iter()
+                        .fold([0.0; 3], |v, [own, image]| {
+                            let v = add(v, *own);
+                            if sym {
+                                add(v, *image)
+                            } else {
+                                v
+                            }
+                        })
+                })
+                .collect::<Vec<V3>>()
+        };
+        let bound_rings = RingLattice::new(nc, ns, |i, j| all_nodes0[i * (ns + 1) + j], sym);
+        let wake_rings = RingLattice::new(wake_rows, ns, |i, j| all_nodes0[wnode(i, j)], sym);
         let bound_ring = |k: usize| {
             let (i, j) = (k / ns, k % ns);
             let at = |i: usize, j: usize| i * (ns + 1) + j;
@@ -223,7 +222,7 @@ impl FrequencyUvlm {
             .into_par_iter()
             .flat_map_iter(|i| {
                 let (x, n) = (p.control_points[i], p.normals[i]);
-                grid_v(x, nc, &bound_node, &all_nodes0)
+                grid_v(x, &bound_rings, nc)
                     .into_iter()
                     .map(move |v| dot(v, n))
             })
@@ -231,7 +230,7 @@ impl FrequencyUvlm {
         // Per control point, then rows outermost: W_r[i ns + j].
         let by_target: Vec<Vec<V3>> = (0..m)
             .into_par_iter()
-            .map(|i| grid_v(p.control_points[i], wake_rows, &wnode, &all_nodes0))
+            .map(|i| grid_v(p.control_points[i], &wake_rings, wake_rows))
             .collect();
         let wake_normal: Vec<Vec<f64>> = (0..wake_rows)
             .map(|r| {
@@ -340,12 +339,12 @@ impl FrequencyUvlm {
             let mids = out.midpoints();
             out.mid_bound = Arc::new(
                 mids.par_iter()
-                    .flat_map_iter(|&x| grid_v(x, nc, &bound_node, &out.all_nodes0))
+                    .flat_map_iter(|&x| grid_v(x, &bound_rings, nc))
                     .collect(),
             );
             let by_target: Vec<Vec<V3>> = mids
                 .par_iter()
-                .map(|&x| grid_v(x, wake_rows, &wnode, &out.all_nodes0))
+                .map(|&x| grid_v(x, &wake_rings, wake_rows))
                 .collect();
             out.mid_wake = Arc::new(
                 (0..wake_rows)

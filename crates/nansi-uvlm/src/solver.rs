@@ -11,7 +11,7 @@
 //! 3. `advance_wake` convects the wake nodes over `dt` (free or prescribed) and sheds a new ring
 //!    row with the current trailing-edge circulations (Kutta condition).
 
-use crate::biot_savart::{RingEdges, RingGrid, VortexCore};
+use crate::biot_savart::{RingEdges, RingGrid, RingLattice, VortexCore};
 use crate::error::{count, finite, invalid, positive, Result, UvlmError};
 use crate::flow::FlowField;
 use crate::induction::InductionParams;
@@ -316,10 +316,10 @@ impl Uvlm {
         let (model, rc) = (self.params.core.model, self.core_radius_m);
         let p = &self.panels;
         let mut a = vec![0.0; m * m];
+        let rings = RingLattice::new(p.nc, p.ns, |i, j| p.ring_node(i, j), self.params.symmetry);
         a.par_chunks_mut(m).enumerate().for_each(|(i, row)| {
             let (cp, n) = (p.control_points[i], p.normals[i]);
-            let node = |i: usize, j: usize| p.ring_node(i, j);
-            let edges = RingEdges::new(cp, p.nc, p.ns, node, model, rc, self.params.symmetry);
+            let edges = rings.at(cp, model, rc);
             for (k, aij) in row.iter_mut().enumerate() {
                 *aij = self.normal_sum(&edges, k / p.ns, k % p.ns, n);
             }
@@ -594,10 +594,10 @@ impl Uvlm {
             self.params.symmetry,
         );
         // The steady wake: one row of rings from the trailing edge to the far nodes.
-        let wake_node = |i: usize, j: usize| if i == 0 { te[j] } else { far[j] };
+        let rings = RingLattice::new(1, ns, |i, j| if i == 0 { te[j] } else { far[j] }, sym);
         for i in 0..m {
             let (cp, nrm) = (self.panels.control_points[i], self.panels.normals[i]);
-            let edges = RingEdges::new(cp, 1, ns, wake_node, model, rc, sym);
+            let edges = rings.at(cp, model, rc);
             for j in 0..ns {
                 a[i * m + (nc - 1) * ns + j] += self.normal_sum(&edges, 0, j, nrm);
             }
