@@ -31,8 +31,8 @@ for c in "${cases[@]}"; do
 import json, sys
 path, start, end, binary, case = sys.argv[1:]
 d = json.load(open(path))
-split = ", ".join(f"{k.removeprefix('time_').removesuffix('_s')} {v:.1f} s"
-                  for k, v in d.items() if k.startswith("time_") and isinstance(v, float))
+split = ", ".join(f"{k.removeprefix('time_fraction_')} {100 * v:.1f} %"
+                  for k, v in d.items() if k.startswith("time_fraction_") and isinstance(v, float))
 load = open("/proc/loadavg").read().split()[0]
 print(f"| {case} | {binary} | {float(end) - float(start):.1f} | {d.get('steps_completed')} | "
       f"{split or '-'} | {load} |")
