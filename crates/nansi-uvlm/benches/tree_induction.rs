@@ -3,7 +3,8 @@
 //! default tolerance and two looser ones, on the default rayon pool (all cores).
 //! Direct summation costs the same for every target, so for large wakes it is timed on a sample
 //! of targets and scaled to all of them; the errors are measured on the same sample.
-//! `cargo bench -p nansi-uvlm --bench tree_induction`
+//! `cargo bench -p nansi-uvlm --bench tree_induction [-- RINGS [TOLERANCE]]`: all sizes and
+//! tolerances, or only the given ones (for profiling).
 
 use nansi_uvlm::biot_savart::{add_grid_velocities, RingGrid};
 use nansi_uvlm::{CoreModel, Induction, InductionParams};
@@ -47,9 +48,21 @@ fn main() {
     let model = CoreModel::MookCutoff;
     let rc = 5e-3;
     let cols = 50;
+    let args: Vec<f64> = std::env::args()
+        .skip(1)
+        .filter_map(|a| a.parse().ok())
+        .collect();
+    let sizes: Vec<usize> = match args.first() {
+        Some(&n) => vec![n as usize],
+        None => vec![1_000, 10_000, 100_000, 300_000],
+    };
+    let tolerances: Vec<f64> = match args.get(1) {
+        Some(&t) => vec![t],
+        None => vec![1e-3, 1e-5, InductionParams::default().tolerance],
+    };
     println!("| rings | segments | targets | direct [s] | tolerance | tree [s] | speed-up | RMS error | max error | tree s per ring |");
     println!("|---|---|---|---|---|---|---|---|---|---|");
-    for rings in [1_000usize, 10_000, 100_000, 300_000] {
+    for &rings in &sizes {
         let grid = wake(rings / cols, cols);
         let mut targets = Vec::new();
         grid.for_each_edge(|a, _, _| targets.push(a));
@@ -61,7 +74,7 @@ fn main() {
         let t0 = Instant::now();
         add_grid_velocities(&[&grid], model, rc, &sample, &mut direct);
         let t_direct = t0.elapsed().as_secs_f64() * targets.len() as f64 / sample.len() as f64;
-        for tolerance in [1e-3, 1e-5, InductionParams::default().tolerance] {
+        for &tolerance in &tolerances {
             let p = InductionParams {
                 method: Induction::Tree,
                 tolerance,

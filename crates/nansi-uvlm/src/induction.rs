@@ -28,6 +28,7 @@ use crate::biot_savart::{add_grid_velocities, add_induced_velocities_serial, Cor
 use crate::biot_savart::{RingGrid, SegmentSet};
 use crate::error::{positive, Result};
 use crate::vec3::{dot, sub, V3};
+use multiversion::multiversion;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -162,6 +163,22 @@ impl Segment {
     }
 }
 
+/// Index pairs of the 6 components of a symmetric 2-tensor: (xx, yy, zz, xy, xz, yz).
+const SYM2_COMPONENTS: [[usize; 2]; 6] = [[0, 0], [1, 1], [2, 2], [0, 1], [0, 2], [1, 2]];
+
+/// Component of the symmetric 2-tensor entry `(j, l)` in [`SYM2_COMPONENTS`].
+const fn sym2(j: usize, l: usize) -> usize {
+    let (a, b) = if j <= l { (j, l) } else { (l, j) };
+    match (a, b) {
+        (0, 0) => 0,
+        (1, 1) => 1,
+        (2, 2) => 2,
+        (0, 1) => 3,
+        (0, 2) => 4,
+        _ => 5,
+    }
+}
+
 /// Representative index triples of the 10 components of a symmetric 3-tensor.
 const SYM3_COMPONENTS: [[usize; 3]; 10] = [
     [0, 0, 0],
@@ -175,6 +192,9 @@ const SYM3_COMPONENTS: [[usize; 3]; 10] = [
     [1, 2, 2],
     [0, 1, 2],
 ];
+
+/// Number of index triples that [`SYM3_COMPONENTS`]`[k]` stands for in a full contraction.
+const SYM3_MULTIPLICITY: [f64; 10] = [1.0, 1.0, 1.0, 3.0, 3.0, 3.0, 3.0, 3.0, 3.0, 6.0];
 
 /// Component of the symmetric 3-tensor entry `(j, l, q)` in [`SYM3_COMPONENTS`].
 const fn sym3(j: usize, l: usize, q: usize) -> usize {
@@ -202,8 +222,15 @@ const fn sym3(j: usize, l: usize, q: usize) -> usize {
     }
 }
 
+/// The terms `(a, m, sign)` of the Levi-Civita contraction `Σ ε_{iam} W[a][m]` for each `i`.
+const LEVI_CIVITA: [[(usize, usize, f64); 2]; 3] = [
+    [(1, 2, 1.0), (2, 1, -1.0)],
+    [(2, 0, 1.0), (0, 2, -1.0)],
+    [(0, 1, 1.0), (1, 0, -1.0)],
+];
+
 /// Multipole moments of a cluster about its centre (see the module docs). `m2[a]` holds the
-/// symmetric `M2^{a··}` as (xx, yy, zz, xy, xz, yz), `m3[a]` the symmetric
+/// symmetric `M2^{a··}` in the order of [`SYM2_COMPONENTS`], `m3[a]` the symmetric
 /// `M3^{a···} = Σ α_a (d ⊗ d ⊗ d + sym(d ⊗ t ⊗ t) / 4)` in the order of [`SYM3_COMPONENTS`].
 #[derive(Debug, Clone, Copy, Default)]
 struct Moments {
@@ -215,19 +242,12 @@ struct Moments {
 
 impl Moments {
     #[allow(clippy::needless_range_loop)] // tensor indices
-    fn of(segments: &[Segment], c: V3) -> Self {
+    fn of<'a>(segments: impl Iterator<Item = &'a Segment>, c: V3) -> Self {
         let mut m = Moments::default();
         for s in segments {
             let t = sub(s.b, s.a);
             let d = sub(s.mid(), c);
-            let q = [
-                d[0] * d[0] + t[0] * t[0] / 12.0,
-                d[1] * d[1] + t[1] * t[1] / 12.0,
-                d[2] * d[2] + t[2] * t[2] / 12.0,
-                d[0] * d[1] + t[0] * t[1] / 12.0,
-                d[0] * d[2] + t[0] * t[2] / 12.0,
-                d[1] * d[2] + t[1] * t[2] / 12.0,
-            ];
+            let q = SYM2_COMPONENTS.map(|[j, l]| d[j] * d[l] + t[j] * t[l] / 12.0);
             // Third moment of the uniform segment d + u t, u in [-1/2, 1/2].
             let o = SYM3_COMPONENTS.map(|[j, l, q]| {
                 d[j] * d[l] * d[q]
@@ -250,71 +270,180 @@ impl Moments {
         m
     }
 
-    /// Velocity \[m/s\] at offset `r = p − c` from the centre.
-    #[inline]
+    /// The moments about a centre `e` \[m\] below this one (each offset `d` becomes `d + e`):
+    /// the exact translation of the moments of a child cluster to its parent's centre, so a
+    /// parent never reads its segments again.
     #[allow(clippy::needless_range_loop)] // tensor indices
+    fn shifted(&self, e: V3) -> Self {
+        let mut m = *self;
+        for a in 0..3 {
+            let (m0, m1, m2) = (self.m0[a], self.m1[a], self.m2[a]);
+            for j in 0..3 {
+                m.m1[a][j] += m0 * e[j];
+            }
+            for (k, &[j, l]) in SYM2_COMPONENTS.iter().enumerate() {
+                m.m2[a][k] += m1[j] * e[l] + m1[l] * e[j] + m0 * e[j] * e[l];
+            }
+            for (k, &[j, l, q]) in SYM3_COMPONENTS.iter().enumerate() {
+                m.m3[a][k] += e[q] * m2[sym2(j, l)]
+                    + e[l] * m2[sym2(j, q)]
+                    + e[j] * m2[sym2(l, q)]
+                    + m1[j] * e[l] * e[q]
+                    + m1[l] * e[j] * e[q]
+                    + m1[q] * e[j] * e[l]
+                    + m0 * e[j] * e[l] * e[q];
+            }
+        }
+        m
+    }
+
+    fn plus(mut self, o: &Self) -> Self {
+        for a in 0..3 {
+            self.m0[a] += o.m0[a];
+            for j in 0..3 {
+                self.m1[a][j] += o.m1[a][j];
+            }
+            for k in 0..6 {
+                self.m2[a][k] += o.m2[a][k];
+            }
+            for k in 0..10 {
+                self.m3[a][k] += o.m3[a][k];
+            }
+        }
+        self
+    }
+}
+
+/// The far field of a cluster as the coefficients of one evaluation, so that a target costs a
+/// few short dot products. With `r = p − c`, the expansion of the module docs,
+/// `W[a][m] = Σ α_a ∂_m G(r − d)` to the fourth derivatives of `G`
+/// (`∂⁴G = 105 rrrr/r⁹ − 15 (δ rr, 6 terms)/r⁷ + 3 (δδ, 3 terms)/r⁵`), is
+/// `W[a][m] = R_a r_m + X[a][m]` with
+///
+/// * `R_a = −M0 /r³ − 3 M1·r /r⁵ + 1.5 tr M2 /r⁵ − 7.5 r·M2·r /r⁷ + 7.5 (tr M3)·r /r⁷
+///   − 17.5 M3·rrr /r⁹`,
+/// * `X[a][m] = M1_m /r³ + 3 (M2 r)_m /r⁵ − 1.5 (tr M3)_m /r⁵ + 7.5 (M3 rr)_m /r⁷`
+///
+/// (moments of component `a`, `tr M3` the trace over two indices), and the velocity
+/// `v_i = −(1/4π) ε_{iam} W[a][m] = −(1/4π) ((R × r)_i + ε_{iam} X[a][m])`. The constant
+/// factors, the trace terms and the Levi-Civita contraction of `X` are folded in here.
+#[derive(Debug, Clone, Copy, Default)]
+struct FarField {
+    centre: V3,
+    /// Per `a`: the coefficients of `R_a` of `1/r³`, of `r/r⁵`, the constant of `1/r⁵`, of
+    /// `rr/r⁷` (as [`SYM2_COMPONENTS`], off-diagonals doubled), of `r/r⁷` and of `rrr/r⁹`.
+    r3: V3,
+    r5: [V3; 3],
+    r5c: V3,
+    r7: [[f64; 6]; 3],
+    r7r: [V3; 3],
+    r9: [[f64; 10]; 3],
+    /// Per `i`: the coefficients of `ε X` of `1/r³`, of `r/r⁵`, the constant of `1/r⁵` and of
+    /// `rr/r⁷`.
+    x3: V3,
+    x5: [V3; 3],
+    x5c: V3,
+    x7: [[f64; 6]; 3],
+}
+
+impl FarField {
+    #[allow(clippy::needless_range_loop)] // tensor indices
+    fn new(m: &Moments, centre: V3) -> Self {
+        let s = -FOUR_PI_INV;
+        let mut f = FarField {
+            centre,
+            ..Default::default()
+        };
+        // tr M3 per a: (tr M3)_m = Σ_l M3(l, l, m).
+        let mut tr3 = [[0.0; 3]; 3];
+        for a in 0..3 {
+            for mm in 0..3 {
+                tr3[a][mm] = (0..3).map(|l| m.m3[a][sym3(l, l, mm)]).sum();
+            }
+            f.r3[a] = -s * m.m0[a];
+            f.r5[a] = m.m1[a].map(|x| -3.0 * s * x);
+            f.r5c[a] = 1.5 * s * (m.m2[a][0] + m.m2[a][1] + m.m2[a][2]);
+            for (k, &[j, l]) in SYM2_COMPONENTS.iter().enumerate() {
+                let twice = if j == l { 1.0 } else { 2.0 };
+                f.r7[a][k] = -7.5 * s * twice * m.m2[a][k];
+            }
+            f.r7r[a] = tr3[a].map(|x| 7.5 * s * x);
+            for k in 0..10 {
+                f.r9[a][k] = -17.5 * s * SYM3_MULTIPLICITY[k] * m.m3[a][k];
+            }
+        }
+        for (i, terms) in LEVI_CIVITA.iter().enumerate() {
+            for &(a, mm, sign) in terms {
+                let g = sign * s;
+                f.x3[i] += g * m.m1[a][mm];
+                for j in 0..3 {
+                    f.x5[i][j] += 3.0 * g * m.m2[a][sym2(mm, j)];
+                }
+                f.x5c[i] += -1.5 * g * tr3[a][mm];
+                for (k, &[j, l]) in SYM2_COMPONENTS.iter().enumerate() {
+                    let twice = if j == l { 1.0 } else { 2.0 };
+                    f.x7[i][k] += 7.5 * g * twice * m.m3[a][sym3(mm, j, l)];
+                }
+            }
+        }
+        f
+    }
+
+    /// Velocity \[m/s\] at offset `r = p − c` from the centre.
+    #[inline(always)]
     fn velocity(&self, r: V3) -> V3 {
-        let r2 = dot(r, r);
-        let ir2 = 1.0 / r2;
+        let [x, y, z] = r;
+        let ir2 = 1.0 / (x * x + y * y + z * z);
         let ir3 = ir2 * ir2.sqrt();
         let ir5 = ir3 * ir2;
         let ir7 = ir5 * ir2;
         let ir9 = ir7 * ir2;
-        // W[a][m] = Σ α_a ∂_m G(r − d), expanded (module docs) to the fourth derivatives of G:
-        // ∂⁴G = 105 rrrr/r⁹ − 15 (δ rr, 6 terms)/r⁷ + 3 (δδ, 3 terms)/r⁵.
-        let mut w = [[0.0; 3]; 3];
-        for a in 0..3 {
-            let m1 = self.m1[a];
-            let q = self.m2[a];
-            let m1r = dot(m1, r);
-            let m2r = [
-                q[0] * r[0] + q[3] * r[1] + q[4] * r[2],
-                q[3] * r[0] + q[1] * r[1] + q[5] * r[2],
-                q[4] * r[0] + q[5] * r[1] + q[2] * r[2],
-            ];
-            let rm2r = dot(r, m2r);
-            let tr = q[0] + q[1] + q[2];
-            let o = &self.m3[a];
-            let mut orr = [0.0; 3];
-            let mut otr = [0.0; 3];
-            for m in 0..3 {
-                for l in 0..3 {
-                    otr[m] += o[sym3(l, l, m)];
-                    for q in 0..3 {
-                        orr[m] += o[sym3(m, l, q)] * r[l] * r[q];
-                    }
-                }
-            }
-            let rrr = dot(orr, r);
-            let tr3 = dot(otr, r);
-            let radial = -self.m0[a] * ir3 - 3.0 * m1r * ir5 - 7.5 * rm2r * ir7 + 1.5 * tr * ir5
-                - 17.5 * rrr * ir9
-                + 7.5 * tr3 * ir7;
-            for m in 0..3 {
-                w[a][m] = radial * r[m] + m1[m] * ir3 + 3.0 * m2r[m] * ir5 + 7.5 * orr[m] * ir7
-                    - 1.5 * otr[m] * ir5;
-            }
-        }
+        let rr = [x * x, y * y, z * z, x * y, x * z, y * z];
+        let rrr = [
+            rr[0] * x,
+            rr[1] * y,
+            rr[2] * z,
+            rr[0] * y,
+            rr[0] * z,
+            rr[1] * x,
+            rr[1] * z,
+            rr[2] * x,
+            rr[2] * y,
+            rr[3] * z,
+        ];
+        let dot6 = |c: &[f64; 6]| {
+            c[0] * rr[0] + c[1] * rr[1] + c[2] * rr[2] + c[3] * rr[3] + c[4] * rr[4] + c[5] * rr[5]
+        };
+        let radial = |a: usize| {
+            let cubic: f64 = (0..10).map(|k| self.r9[a][k] * rrr[k]).sum();
+            self.r3[a] * ir3
+                + (dot(self.r5[a], r) + self.r5c[a]) * ir5
+                + (dot6(&self.r7[a]) + dot(self.r7r[a], r)) * ir7
+                + cubic * ir9
+        };
+        let ra = [radial(0), radial(1), radial(2)];
+        let lin = |i: usize| {
+            self.x3[i] * ir3 + (dot(self.x5[i], r) + self.x5c[i]) * ir5 + dot6(&self.x7[i]) * ir7
+        };
         [
-            -FOUR_PI_INV * (w[1][2] - w[2][1]),
-            -FOUR_PI_INV * (w[2][0] - w[0][2]),
-            -FOUR_PI_INV * (w[0][1] - w[1][0]),
+            ra[1] * z - ra[2] * y + lin(0),
+            ra[2] * x - ra[0] * z + lin(1),
+            ra[0] * y - ra[1] * x + lin(2),
         ]
     }
 }
 
-/// Node of the source tree: segments `range` of the sorted list, bounding sphere, moments and
+/// Node of the source tree: bounding sphere (centre of the far field, `radius`), far field,
 /// children (`None` for a leaf, whose segments are in `leaf`).
-#[derive(Debug)]
+#[derive(Debug, Default)]
 struct Node {
-    centre: V3,
     radius: f64,
-    moments: Moments,
+    far: FarField,
     children: Option<[usize; 2]>,
     leaf: Option<SegmentSet>,
 }
 
-/// k-d tree over the segments of ring lattices.
+/// k-d tree over the segments of ring lattices, nodes in pre-order.
 #[derive(Debug)]
 struct SourceTree {
     nodes: Vec<Node>,
@@ -357,6 +486,19 @@ fn split_longest<T>(items: &mut [(usize, T)], at: usize, key: impl Fn(&T) -> V3)
     });
 }
 
+/// Segments from which the two halves of a subtree are built on two rayon tasks: below it the
+/// task overhead outweighs the work.
+const PARALLEL_BUILD: usize = 4096;
+
+/// Nodes of the source subtree over `n` segments.
+fn node_count(n: usize) -> usize {
+    if n <= SOURCE_LEAF {
+        1
+    } else {
+        1 + node_count(n / 2) + node_count(n - n / 2)
+    }
+}
+
 impl SourceTree {
     fn new(grids: &[&RingGrid]) -> Self {
         let mut segs: Vec<(usize, Segment)> = Vec::new();
@@ -367,78 +509,52 @@ impl SourceTree {
                 }
             });
         }
-        let mut tree = SourceTree { nodes: Vec::new() };
-        if !segs.is_empty() {
-            tree.build(&mut segs);
+        if segs.is_empty() {
+            return SourceTree { nodes: Vec::new() };
         }
-        tree
+        let mut nodes: Vec<Node> = (0..node_count(segs.len()))
+            .map(|_| Node::default())
+            .collect();
+        Self::build(&mut nodes, 0, &mut segs);
+        SourceTree { nodes }
     }
 
-    /// Builds the node of `segs` and its subtree; returns its index.
-    fn build(&mut self, segs: &mut [(usize, Segment)]) -> usize {
+    /// Fills `nodes`, the pre-order subtree of `segs` whose root has index `base` in the tree,
+    /// and returns the moments of its root. The halves of a large subtree are built in
+    /// parallel into disjoint node ranges, so the tree does not depend on the thread count.
+    fn build(nodes: &mut [Node], base: usize, segs: &mut [(usize, Segment)]) -> Moments {
         let centre = box_centre(segs.iter().map(|(_, s)| s.mid()));
         let radius = segs
             .iter()
             .map(|(_, s)| dot(sub(s.mid(), centre), sub(s.mid(), centre)).sqrt() + s.half_length())
             .fold(0.0, f64::max);
-        let plain: Vec<Segment> = segs.iter().map(|(_, s)| *s).collect();
-        let moments = Moments::of(&plain, centre);
-        let k = self.nodes.len();
-        self.nodes.push(Node {
-            centre,
-            radius,
-            moments,
-            children: None,
-            leaf: None,
-        });
-        if segs.len() <= SOURCE_LEAF {
+        let n = segs.len();
+        let (node, rest) = nodes.split_first_mut().expect("a node per subtree");
+        let moments = if n <= SOURCE_LEAF {
             let mut set = SegmentSet::new();
-            for s in &plain {
+            for (_, s) in segs.iter() {
                 set.push(s.a, s.b, s.g);
             }
-            self.nodes[k].leaf = Some(set);
+            node.leaf = Some(set);
+            Moments::of(segs.iter().map(|(_, s)| s), centre)
         } else {
-            let half = segs.len() / 2;
+            let half = n / 2;
             split_longest(segs, half, Segment::mid);
             let (left, right) = segs.split_at_mut(half);
-            let l = self.build(left);
-            let r = self.build(right);
-            self.nodes[k].children = Some([l, r]);
-        }
-        k
-    }
-
-    /// Adds the velocity at the targets `pts` of one block (centre `c`, radius `s`) to `out`.
-    fn add_block(
-        &self,
-        theta: f64,
-        model: CoreModel,
-        rc: f64,
-        block: (V3, f64),
-        pts: &[V3],
-        out: &mut [V3],
-    ) {
-        let (c, s) = block;
-        let mut stack = vec![0usize];
-        while let Some(k) = stack.pop() {
-            let node = &self.nodes[k];
-            let d = sub(node.centre, c);
-            let dist = dot(d, d).sqrt();
-            if node.radius <= theta * (dist - s) {
-                for (p, o) in pts.iter().zip(out.iter_mut()) {
-                    let v = node.moments.velocity(sub(*p, node.centre));
-                    o[0] += v[0];
-                    o[1] += v[1];
-                    o[2] += v[2];
-                }
-            } else if let Some([l, r]) = node.children {
-                // Right pushed first so the left child is visited first: a fixed order.
-                stack.push(r);
-                stack.push(l);
-            } else if let Some(set) = &node.leaf {
-                add_induced_velocities_serial(set, model, rc, pts, out);
-            }
-        }
+            let (ln, rn) = rest.split_at_mut(node_count(half));
+            let (l, r) = (base + 1, base + 1 + ln.len());
+            let (ml, mr) = if n >= PARALLEL_BUILD {
+                rayon::join(|| Self::build(ln, l, left), || Self::build(rn, r, right))
+            } else {
+                (Self::build(ln, l, left), Self::build(rn, r, right))
+            };
+            node.children = Some([l, r]);
+            let shift = |child: &Node| sub(child.far.centre, centre);
+            ml.shifted(shift(&ln[0])).plus(&mr.shifted(shift(&rn[0])))
+        };
+        node.radius = radius;
+        node.far = FarField::new(&moments, centre);
+        moments
     }
 
     fn add_velocities(
@@ -457,13 +573,9 @@ impl SourceTree {
         local
             .par_chunks_mut(TARGET_LEAF)
             .zip(blocks.points.par_chunks(TARGET_LEAF))
-            .for_each(|(o, pts)| {
-                let c = box_centre(pts.iter().copied());
-                let s = pts
-                    .iter()
-                    .map(|p| dot(sub(*p, c), sub(*p, c)).sqrt())
-                    .fold(0.0, f64::max);
-                self.add_block(theta, model, rc, (c, s), pts, o);
+            .zip(blocks.lanes.par_iter())
+            .for_each(|((o, pts), lanes)| {
+                add_block(self, theta, model, rc, lanes, pts, o);
             });
         for (v, &i) in local.iter().zip(&blocks.order) {
             out[i][0] += v[0];
@@ -473,20 +585,106 @@ impl SourceTree {
     }
 }
 
+/// One block of targets as lanes (structure of arrays, padded with copies of its last
+/// target) with its bounding sphere.
+#[derive(Debug, Clone, Copy)]
+struct BlockLanes {
+    x: [f64; TARGET_LEAF],
+    y: [f64; TARGET_LEAF],
+    z: [f64; TARGET_LEAF],
+    centre: V3,
+    radius: f64,
+}
+
+impl BlockLanes {
+    fn new(pts: &[V3]) -> Self {
+        let last = *pts.last().expect("blocks are not empty");
+        let lane = |i: usize| pts.get(i).copied().unwrap_or(last);
+        let centre = box_centre(pts.iter().copied());
+        let radius = pts
+            .iter()
+            .map(|p| dot(sub(*p, centre), sub(*p, centre)).sqrt())
+            .fold(0.0, f64::max);
+        Self {
+            x: std::array::from_fn(|i| lane(i)[0]),
+            y: std::array::from_fn(|i| lane(i)[1]),
+            z: std::array::from_fn(|i| lane(i)[2]),
+            centre,
+            radius,
+        }
+    }
+}
+
+/// Adds the velocity at the targets `pts` of one block (as `lanes`) to `out`: accepted
+/// clusters by their far field, lane by lane so that the loop over targets vectorises, other
+/// leaves directly; a fixed traversal order.
+#[allow(clippy::needless_range_loop)] // the lane index over parallel arrays vectorises
+#[multiversion(targets(
+    "x86_64+avx512f+avx512vl+avx512dq+avx2+fma+avx",
+    "x86_64+avx2+fma+avx",
+    "aarch64+neon"
+))]
+fn add_block(
+    tree: &SourceTree,
+    theta: f64,
+    model: CoreModel,
+    rc: f64,
+    lanes: &BlockLanes,
+    pts: &[V3],
+    out: &mut [V3],
+) {
+    let mut far = [[0.0; TARGET_LEAF]; 3];
+    let mut stack = vec![0usize];
+    while let Some(k) = stack.pop() {
+        let node = &tree.nodes[k];
+        let d = sub(node.far.centre, lanes.centre);
+        let dist = dot(d, d).sqrt();
+        if node.radius <= theta * (dist - lanes.radius) {
+            let c = node.far.centre;
+            for i in 0..TARGET_LEAF {
+                let v =
+                    node.far
+                        .velocity([lanes.x[i] - c[0], lanes.y[i] - c[1], lanes.z[i] - c[2]]);
+                far[0][i] += v[0];
+                far[1][i] += v[1];
+                far[2][i] += v[2];
+            }
+        } else if let Some([l, r]) = node.children {
+            // Right pushed first so the left child is visited first: a fixed order.
+            stack.push(r);
+            stack.push(l);
+        } else if let Some(set) = &node.leaf {
+            add_induced_velocities_serial(set, model, rc, pts, out);
+        }
+    }
+    for (i, o) in out.iter_mut().enumerate() {
+        o[0] += far[0][i];
+        o[1] += far[1][i];
+        o[2] += far[2][i];
+    }
+}
+
 /// Targets sorted into spatially compact blocks of [`TARGET_LEAF`]: `points[k]` is
-/// `targets[order[k]]`.
+/// `targets[order[k]]`, `lanes[b]` block `b`.
 struct TargetBlocks {
     points: Vec<V3>,
     order: Vec<usize>,
+    lanes: Vec<BlockLanes>,
 }
 
 impl TargetBlocks {
     fn new(targets: &[V3]) -> Self {
         let mut items: Vec<(usize, V3)> = targets.iter().copied().enumerate().collect();
         Self::sort(&mut items);
+        let points: Vec<V3> = items.iter().map(|(_, p)| *p).collect();
+        let lanes = points
+            .par_chunks(TARGET_LEAF)
+            .map(BlockLanes::new)
+            .collect();
         Self {
-            points: items.iter().map(|(_, p)| *p).collect(),
+            points,
             order: items.iter().map(|(i, _)| *i).collect(),
+            lanes,
         }
     }
 
@@ -498,7 +696,11 @@ impl TargetBlocks {
         let at = (items.len().div_ceil(TARGET_LEAF) / 2) * TARGET_LEAF;
         split_longest(items, at, |p| *p);
         let (l, r) = items.split_at_mut(at);
-        Self::sort(l);
-        Self::sort(r);
+        if l.len() + r.len() >= PARALLEL_BUILD {
+            rayon::join(|| Self::sort(l), || Self::sort(r));
+        } else {
+            Self::sort(l);
+            Self::sort(r);
+        }
     }
 }
