@@ -198,6 +198,13 @@ impl SegmentSet {
         self.len += 1;
     }
 
+    /// Fills the last chunk with zero segments, which contribute exactly zero, so that the
+    /// next segment starts a new chunk; returns the number of chunks.
+    pub(crate) fn pad_chunk(&mut self) -> usize {
+        self.len = self.chunks.len() * LANES;
+        self.chunks.len()
+    }
+
     /// Segment `k` as (a, b, Γ).
     pub fn get(&self, k: usize) -> Option<([f64; 3], [f64; 3], f64)> {
         if k >= self.len {
@@ -359,16 +366,18 @@ pub fn add_induced_velocities(
         .for_each(|(o, t)| add_block(&segments.chunks, model, rc2, t, o));
 }
 
-/// Serial form of [`add_induced_velocities`] for callers that parallelise themselves (the tree
-/// code's near field): same arithmetic and order, on the calling thread.
+/// Serial form of [`add_induced_velocities`] over the chunks `chunks` of [`LANES`] segments of
+/// `segments`, for callers that parallelise themselves (the tree code's near field): same
+/// arithmetic and order, on the calling thread.
 pub(crate) fn add_induced_velocities_serial(
     segments: &SegmentSet,
+    chunks: std::ops::Range<usize>,
     model: CoreModel,
     rc: f64,
     targets: &[[f64; 3]],
     out: &mut [[f64; 3]],
 ) {
-    add_block(&segments.chunks, model, rc * rc, targets, out);
+    add_block(&segments.chunks[chunks], model, rc * rc, targets, out);
 }
 
 /// Allocating convenience: velocities \[m/s\] induced at `targets` \[m\] by `segments`.

@@ -31,6 +31,7 @@ use crate::vec3::{dot, sub, V3};
 use multiversion::multiversion;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::ops::Range;
 
 const FOUR_PI_INV: f64 = 1.0 / (4.0 * std::f64::consts::PI);
 
@@ -434,19 +435,24 @@ impl FarField {
 }
 
 /// Node of the source tree: bounding sphere (centre of the far field, `radius`), far field,
-/// children (`None` for a leaf, whose segments are in `leaf`).
+/// children (`None` for a leaf), its segments `segs` in the tree-ordered list and, for a
+/// leaf, their `chunks` in [`SourceTree::near`].
 #[derive(Debug, Default)]
 struct Node {
     radius: f64,
     far: FarField,
     children: Option<[usize; 2]>,
-    leaf: Option<SegmentSet>,
+    segs: Range<usize>,
+    chunks: Range<usize>,
 }
 
-/// k-d tree over the segments of ring lattices, nodes in pre-order.
+/// k-d tree over the segments of ring lattices, nodes in pre-order. The leaves' segments are
+/// stored in one list in the same order, each leaf starting a new chunk of the kernel, so a
+/// run of neighbouring leaves is one contiguous stretch of memory for the near field.
 #[derive(Debug)]
 struct SourceTree {
     nodes: Vec<Node>,
+    near: SegmentSet,
 }
 
 /// Lower and upper corners of the bounding box of `points`.
@@ -509,20 +515,37 @@ impl SourceTree {
                 }
             });
         }
+        let mut near = SegmentSet::new();
         if segs.is_empty() {
-            return SourceTree { nodes: Vec::new() };
+            return SourceTree {
+                nodes: Vec::new(),
+                near,
+            };
         }
         let mut nodes: Vec<Node> = (0..node_count(segs.len()))
             .map(|_| Node::default())
             .collect();
-        Self::build(&mut nodes, 0, &mut segs);
-        SourceTree { nodes }
+        Self::build(&mut nodes, 0, 0, &mut segs);
+        for node in nodes.iter_mut().filter(|n| n.children.is_none()) {
+            let start = near.pad_chunk();
+            for (_, s) in &segs[node.segs.clone()] {
+                near.push(s.a, s.b, s.g);
+            }
+            node.chunks = start..near.pad_chunk();
+        }
+        SourceTree { nodes, near }
     }
 
-    /// Fills `nodes`, the pre-order subtree of `segs` whose root has index `base` in the tree,
-    /// and returns the moments of its root. The halves of a large subtree are built in
-    /// parallel into disjoint node ranges, so the tree does not depend on the thread count.
-    fn build(nodes: &mut [Node], base: usize, segs: &mut [(usize, Segment)]) -> Moments {
+    /// Fills `nodes`, the pre-order subtree of `segs` whose root has index `base` in the tree
+    /// and whose first segment is `first` in the sorted list, and returns the moments of its
+    /// root. The halves of a large subtree are built in parallel into disjoint node ranges, so
+    /// the tree does not depend on the thread count.
+    fn build(
+        nodes: &mut [Node],
+        base: usize,
+        first: usize,
+        segs: &mut [(usize, Segment)],
+    ) -> Moments {
         let centre = box_centre(segs.iter().map(|(_, s)| s.mid()));
         let radius = segs
             .iter()
@@ -530,12 +553,8 @@ impl SourceTree {
             .fold(0.0, f64::max);
         let n = segs.len();
         let (node, rest) = nodes.split_first_mut().expect("a node per subtree");
+        node.segs = first..first + n;
         let moments = if n <= SOURCE_LEAF {
-            let mut set = SegmentSet::new();
-            for (_, s) in segs.iter() {
-                set.push(s.a, s.b, s.g);
-            }
-            node.leaf = Some(set);
             Moments::of(segs.iter().map(|(_, s)| s), centre)
         } else {
             let half = n / 2;
@@ -544,9 +563,15 @@ impl SourceTree {
             let (ln, rn) = rest.split_at_mut(node_count(half));
             let (l, r) = (base + 1, base + 1 + ln.len());
             let (ml, mr) = if n >= PARALLEL_BUILD {
-                rayon::join(|| Self::build(ln, l, left), || Self::build(rn, r, right))
+                rayon::join(
+                    || Self::build(ln, l, first, left),
+                    || Self::build(rn, r, first + half, right),
+                )
             } else {
-                (Self::build(ln, l, left), Self::build(rn, r, right))
+                (
+                    Self::build(ln, l, first, left),
+                    Self::build(rn, r, first + half, right),
+                )
             };
             node.children = Some([l, r]);
             let shift = |child: &Node| sub(child.far.centre, centre);
@@ -617,7 +642,8 @@ impl BlockLanes {
 
 /// Adds the velocity at the targets `pts` of one block (as `lanes`) to `out`: accepted
 /// clusters by their far field, lane by lane so that the loop over targets vectorises, other
-/// leaves directly; a fixed traversal order.
+/// leaves directly, each run of leaves adjacent in memory in one call of the kernel; a fixed
+/// traversal order.
 #[allow(clippy::needless_range_loop)] // the lane index over parallel arrays vectorises
 #[multiversion(targets(
     "x86_64+avx512f+avx512vl+avx512dq+avx2+fma+avx",
@@ -634,6 +660,7 @@ fn add_block(
     out: &mut [V3],
 ) {
     let mut far = [[0.0; TARGET_LEAF]; 3];
+    let mut run = 0..0;
     let mut stack = vec![0usize];
     while let Some(k) = stack.pop() {
         let node = &tree.nodes[k];
@@ -653,10 +680,14 @@ fn add_block(
             // Right pushed first so the left child is visited first: a fixed order.
             stack.push(r);
             stack.push(l);
-        } else if let Some(set) = &node.leaf {
-            add_induced_velocities_serial(set, model, rc, pts, out);
+        } else if node.chunks.start == run.end {
+            run.end = node.chunks.end;
+        } else {
+            add_induced_velocities_serial(&tree.near, run, model, rc, pts, out);
+            run = node.chunks.clone();
         }
     }
+    add_induced_velocities_serial(&tree.near, run, model, rc, pts, out);
     for (i, o) in out.iter_mut().enumerate() {
         o[0] += far[0][i];
         o[1] += far[1][i];
