@@ -2,7 +2,8 @@
 //! rolled-up-like wake sheet from all its rings) and its error, for 1e3 to 3e5 rings, at the
 //! default tolerance and two looser ones, on the default rayon pool (all cores).
 //! Direct summation costs the same for every target, so for large wakes it is timed on a sample
-//! of targets and scaled to all of them; the errors are measured on the same sample.
+//! of targets and scaled to all of them; the errors are measured on the same sample. Each time
+//! is the best of a few runs (direct 3, tree 2), the one least disturbed by other load.
 //! `cargo bench -p nansi-uvlm --bench tree_induction [-- RINGS [TOLERANCE]]`: all sizes and
 //! tolerances, or only the given ones (for profiling).
 
@@ -60,8 +61,8 @@ fn main() {
         Some(&t) => vec![t],
         None => vec![1e-3, 1e-5, InductionParams::default().tolerance],
     };
-    println!("| rings | segments | targets | direct [s] | tolerance | tree [s] | speed-up | RMS error | max error | tree s per ring |");
-    println!("|---|---|---|---|---|---|---|---|---|---|");
+    println!("| rings | segments | targets | direct [s] | tolerance | tree [s] | speed-up | RMS error | max error | RMS error, no core | tree s per ring |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for &rings in &sizes {
         let grid = wake(rings / cols, cols);
         let mut targets = Vec::new();
@@ -70,10 +71,20 @@ fn main() {
         targets.dedup();
         let stride = (targets.len() / 1024).max(1);
         let sample: Vec<[f64; 3]> = targets.iter().step_by(stride).copied().collect();
-        let mut direct = vec![[0.0; 3]; sample.len()];
-        let t0 = Instant::now();
-        add_grid_velocities(&[&grid], model, rc, &sample, &mut direct);
-        let t_direct = t0.elapsed().as_secs_f64() * targets.len() as f64 / sample.len() as f64;
+        let direct_at = |rc: f64| {
+            let mut v = vec![[0.0; 3]; sample.len()];
+            add_grid_velocities(&[&grid], model, rc, &sample, &mut v);
+            v
+        };
+        let direct = direct_at(rc);
+        let t_direct = best_of(3, || {
+            direct_at(rc);
+        }) * targets.len() as f64
+            / sample.len() as f64;
+        // Without a core the direct kernel drops no far segment whose line passes within rc of
+        // a target (the cut-off's artefact, which a multipole does not see): the error left is
+        // the tree code's own.
+        let direct_no_core = direct_at(0.0);
         for &tolerance in &tolerances {
             let p = InductionParams {
                 method: Induction::Tree,
@@ -81,30 +92,50 @@ fn main() {
                 ..Default::default()
             };
             let ev = p.evaluator(1, 1);
-            let mut all = vec![[0.0; 3]; targets.len()];
-            let t0 = Instant::now();
-            ev.add_velocities(&[&grid], model, rc, &targets, &mut all);
-            let t_tree = t0.elapsed().as_secs_f64();
-            let mut tree = vec![[0.0; 3]; sample.len()];
-            ev.add_velocities(&[&grid], model, rc, &sample, &mut tree);
-            let n2 = |v: [f64; 3]| v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-            let (mut e2, mut v2, mut emax) = (0.0, 0.0, 0.0f64);
-            for (t, d) in tree.iter().zip(&direct) {
-                let e = n2([t[0] - d[0], t[1] - d[1], t[2] - d[2]]);
-                e2 += e;
-                v2 += n2(*d);
-                emax = emax.max(e.sqrt());
-            }
-            let rms_v = (v2 / sample.len() as f64).sqrt();
+            let t_tree = best_of(2, || {
+                let mut all = vec![[0.0; 3]; targets.len()];
+                ev.add_velocities(&[&grid], model, rc, &targets, &mut all);
+            });
+            let tree_at = |rc: f64| {
+                let mut v = vec![[0.0; 3]; sample.len()];
+                ev.add_velocities(&[&grid], model, rc, &sample, &mut v);
+                v
+            };
+            let (rms, max) = errors(&tree_at(rc), &direct);
+            let (rms_no_core, _) = errors(&tree_at(0.0), &direct_no_core);
             println!(
-                "| {rings} | {} | {} | {t_direct:.3e} | {tolerance:.0e} | {t_tree:.3e} | {:.1} | {:.2e} | {:.2e} | {:.2e} |",
+                "| {rings} | {} | {} | {t_direct:.3e} | {tolerance:.0e} | {t_tree:.3e} | {:.1} | {rms:.2e} | {max:.2e} | {rms_no_core:.2e} | {:.2e} |",
                 grid.segment_count(),
                 targets.len(),
                 t_direct / t_tree,
-                (e2 / v2).sqrt(),
-                emax / rms_v,
                 t_tree / rings as f64
             );
         }
     }
+}
+
+/// Shortest wall time \[s\] of `runs` runs of `f`: the least disturbed by other load.
+fn best_of(runs: usize, mut f: impl FnMut()) -> f64 {
+    (0..runs)
+        .map(|_| {
+            let t0 = Instant::now();
+            f();
+            t0.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Relative RMS error of `tree` against `direct` and its maximum error relative to the RMS
+/// velocity.
+fn errors(tree: &[[f64; 3]], direct: &[[f64; 3]]) -> (f64, f64) {
+    let n2 = |v: [f64; 3]| v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    let (mut e2, mut v2, mut emax) = (0.0, 0.0, 0.0f64);
+    for (t, d) in tree.iter().zip(direct) {
+        let e = n2([t[0] - d[0], t[1] - d[1], t[2] - d[2]]);
+        e2 += e;
+        v2 += n2(*d);
+        emax = emax.max(e.sqrt());
+    }
+    let rms_v = (v2 / direct.len() as f64).sqrt();
+    ((e2 / v2).sqrt(), emax / rms_v)
 }

@@ -5,20 +5,26 @@
 //! methods, e.g. Winckelmans & Leonard 1993; Lindsay & Krasny 2001 for the vortex-sheet
 //! setting) treats each straight segment `a → b` of circulation Γ as its vorticity moments
 //! about a cluster centre `c`: with `α = Γ (b − a)` at the midpoint `m`, `d = m − c`,
-//! `t = (b − a)` and the exact second moment of a uniform segment,
+//! `t = (b − a)` and the exact moments of a uniform segment `d + u t`, `u ∈ [−1/2, 1/2]`
+//! (`<u²> = 1/12`, `<u⁴> = 1/80`),
 //!
 //! * `M0 = Σ α`, `M1 = Σ α ⊗ d`, `M2 = Σ α ⊗ (d ⊗ d + t ⊗ t / 12)`,
 //!   `M3 = Σ α ⊗ (d ⊗ d ⊗ d + (d ⊗ t ⊗ t + t ⊗ d ⊗ t + t ⊗ t ⊗ d) / 12)`,
+//!   `M4 = Σ α ⊗ (d⊗d⊗d⊗d + (6 placements of t ⊗ t among d ⊗ d) / 12 + t⊗t⊗t⊗t / 80)`,
 //!
 //! and the far field `v(p) = −(1/4π) Σ α × ∇G(p − m)`, `G = 1/|r|`, is its Taylor series in `d`
-//! up to the fourth derivatives of `G` (octupole order). Clusters of vortex rings are
+//! up to the fifth derivatives of `G` (hexadecapole order). Clusters of vortex rings are
 //! dipole-dominated (a closed ring has `M0 = 0`), so the truncation error relative to the field
-//! falls as `θ⁵`. A cluster of radius `s` (every segment
-//! inside the sphere) is accepted for a block of targets whose sphere of radius `s_t` lies at
-//! centre distance `D` when `s ≤ θ (D − s_t)`, so every target sees the cluster under the opening
-//! ratio `θ` or less; otherwise its children are opened, and leaves are summed directly with the
-//! vectorised kernel of [`crate::biot_savart`] and its core model. Vortex cores matter only in the
-//! near field, which is always direct.
+//! falls as `θ⁶`. A parent's moments are its children's, translated exactly to its centre. A
+//! cluster of radius `s` (every segment inside the sphere) is accepted for a block of targets
+//! whose sphere of radius `s_t` lies at centre distance `D` when `s ≤ θ (D − s_t)`, so every
+//! target sees the cluster under the opening ratio `θ` or less; otherwise its children are
+//! opened, and leaves are summed directly with the vectorised kernel of [`crate::biot_savart`]
+//! and its core model. Vortex cores matter only in the near field, which is always direct. (The
+//! Mook cut-off of the direct kernel also drops a far segment whose line, not the segment
+//! itself, passes within the core radius of a target; the multipole keeps its small velocity.
+//! On long straight wakes this difference, not the truncation, can dominate the error against
+//! direct summation: see `benches/tree_induction.rs`.)
 //!
 //! Sources and targets are both sorted into k-d trees (median split of the longest side,
 //! deterministic). Blocks of targets run in parallel on rayon, each with its own fixed traversal
@@ -87,11 +93,12 @@ impl InductionParams {
         Ok(())
     }
 
-    /// Barnes–Hut opening ratio for the tolerance, `θ = (tolerance / 0.03)^(1/5)`, at most 0.7.
-    /// On the tests' wakes (random, clustered, rolled-up) the RMS error of the octupole
-    /// expansion grows as `C θ⁵` with `C` from 0.01 to 0.022; 0.03 covers the worst of them.
+    /// Barnes–Hut opening ratio for the tolerance, `θ = (tolerance / 0.04)^(1/6)`, at most 0.7.
+    /// On the tests' wakes (random, clustered, rolled-up, at tolerances 1e-3 to 1e-7) the RMS
+    /// error of the hexadecapole expansion is `C θ⁶` with `C` from 0.0007 to 0.013; 0.04 leaves
+    /// a factor 3 over the worst of them.
     pub fn opening_ratio(&self) -> f64 {
-        (self.tolerance / 0.03).powf(0.2).min(0.7)
+        (self.tolerance / 0.04).powf(1.0 / 6.0).min(0.7)
     }
 
     /// The evaluator for `segments` sources and `targets` targets.
@@ -223,6 +230,56 @@ const fn sym3(j: usize, l: usize, q: usize) -> usize {
     }
 }
 
+/// Representative index quadruples of the 15 components of a symmetric 4-tensor.
+const SYM4_COMPONENTS: [[usize; 4]; 15] = [
+    [0, 0, 0, 0],
+    [1, 1, 1, 1],
+    [2, 2, 2, 2],
+    [0, 0, 0, 1],
+    [0, 0, 0, 2],
+    [0, 1, 1, 1],
+    [1, 1, 1, 2],
+    [0, 2, 2, 2],
+    [1, 2, 2, 2],
+    [0, 0, 1, 1],
+    [0, 0, 2, 2],
+    [1, 1, 2, 2],
+    [0, 0, 1, 2],
+    [0, 1, 1, 2],
+    [0, 1, 2, 2],
+];
+
+/// Number of index quadruples that [`SYM4_COMPONENTS`]`[k]` stands for in a full contraction.
+const SYM4_MULTIPLICITY: [f64; 15] = [
+    1.0, 1.0, 1.0, 4.0, 4.0, 4.0, 4.0, 4.0, 4.0, 6.0, 6.0, 6.0, 12.0, 12.0, 12.0,
+];
+
+/// Component of the symmetric 4-tensor entry `(i, j, k, l)` in [`SYM4_COMPONENTS`].
+const fn sym4(i: usize, j: usize, k: usize, l: usize) -> usize {
+    let mut n = [0usize; 3];
+    n[i] += 1;
+    n[j] += 1;
+    n[k] += 1;
+    n[l] += 1;
+    match (n[0], n[1], n[2]) {
+        (4, 0, 0) => 0,
+        (0, 4, 0) => 1,
+        (0, 0, 4) => 2,
+        (3, 1, 0) => 3,
+        (3, 0, 1) => 4,
+        (1, 3, 0) => 5,
+        (0, 3, 1) => 6,
+        (1, 0, 3) => 7,
+        (0, 1, 3) => 8,
+        (2, 2, 0) => 9,
+        (2, 0, 2) => 10,
+        (0, 2, 2) => 11,
+        (2, 1, 1) => 12,
+        (1, 2, 1) => 13,
+        _ => 14,
+    }
+}
+
 /// The terms `(a, m, sign)` of the Levi-Civita contraction `Σ ε_{iam} W[a][m]` for each `i`.
 const LEVI_CIVITA: [[(usize, usize, f64); 2]; 3] = [
     [(1, 2, 1.0), (2, 1, -1.0)],
@@ -232,13 +289,15 @@ const LEVI_CIVITA: [[(usize, usize, f64); 2]; 3] = [
 
 /// Multipole moments of a cluster about its centre (see the module docs). `m2[a]` holds the
 /// symmetric `M2^{a··}` in the order of [`SYM2_COMPONENTS`], `m3[a]` the symmetric
-/// `M3^{a···} = Σ α_a (d ⊗ d ⊗ d + sym(d ⊗ t ⊗ t) / 4)` in the order of [`SYM3_COMPONENTS`].
+/// `M3^{a···} = Σ α_a (d ⊗ d ⊗ d + sym(d ⊗ t ⊗ t) / 4)` in the order of [`SYM3_COMPONENTS`],
+/// `m4[a]` the symmetric `M4^{a····}` in the order of [`SYM4_COMPONENTS`].
 #[derive(Debug, Clone, Copy, Default)]
 struct Moments {
     m0: V3,
     m1: [V3; 3],
     m2: [[f64; 6]; 3],
     m3: [[f64; 10]; 3],
+    m4: [[f64; 15]; 3],
 }
 
 impl Moments {
@@ -254,9 +313,24 @@ impl Moments {
                 d[j] * d[l] * d[q]
                     + (d[j] * t[l] * t[q] + t[j] * d[l] * t[q] + t[j] * t[l] * d[q]) / 12.0
             });
+            // Fourth moment: <u²> = 1/12, <u⁴> = 1/80.
+            let h = SYM4_COMPONENTS.map(|[i, j, k, l]| {
+                d[i] * d[j] * d[k] * d[l]
+                    + (t[i] * t[j] * d[k] * d[l]
+                        + t[i] * t[k] * d[j] * d[l]
+                        + t[i] * t[l] * d[j] * d[k]
+                        + t[j] * t[k] * d[i] * d[l]
+                        + t[j] * t[l] * d[i] * d[k]
+                        + t[k] * t[l] * d[i] * d[j])
+                        / 12.0
+                    + t[i] * t[j] * t[k] * t[l] / 80.0
+            });
             for a in 0..3 {
                 let alpha = s.g * t[a];
                 m.m0[a] += alpha;
+                for (k, hk) in h.iter().enumerate() {
+                    m.m4[a][k] += alpha * hk;
+                }
                 for (k, ok) in o.iter().enumerate() {
                     m.m3[a][k] += alpha * ok;
                 }
@@ -278,7 +352,7 @@ impl Moments {
     fn shifted(&self, e: V3) -> Self {
         let mut m = *self;
         for a in 0..3 {
-            let (m0, m1, m2) = (self.m0[a], self.m1[a], self.m2[a]);
+            let (m0, m1, m2, m3) = (self.m0[a], self.m1[a], self.m2[a], self.m3[a]);
             for j in 0..3 {
                 m.m1[a][j] += m0 * e[j];
             }
@@ -293,6 +367,23 @@ impl Moments {
                     + m1[l] * e[j] * e[q]
                     + m1[q] * e[j] * e[l]
                     + m0 * e[j] * e[l] * e[q];
+            }
+            for (k, &[i, j, l, q]) in SYM4_COMPONENTS.iter().enumerate() {
+                m.m4[a][k] += e[i] * m3[sym3(j, l, q)]
+                    + e[j] * m3[sym3(i, l, q)]
+                    + e[l] * m3[sym3(i, j, q)]
+                    + e[q] * m3[sym3(i, j, l)]
+                    + e[i] * e[j] * m2[sym2(l, q)]
+                    + e[i] * e[l] * m2[sym2(j, q)]
+                    + e[i] * e[q] * m2[sym2(j, l)]
+                    + e[j] * e[l] * m2[sym2(i, q)]
+                    + e[j] * e[q] * m2[sym2(i, l)]
+                    + e[l] * e[q] * m2[sym2(i, j)]
+                    + e[j] * e[l] * e[q] * m1[i]
+                    + e[i] * e[l] * e[q] * m1[j]
+                    + e[i] * e[j] * e[q] * m1[l]
+                    + e[i] * e[j] * e[l] * m1[q]
+                    + m0 * e[i] * e[j] * e[l] * e[q];
             }
         }
         m
@@ -310,6 +401,9 @@ impl Moments {
             for k in 0..10 {
                 self.m3[a][k] += o.m3[a][k];
             }
+            for k in 0..15 {
+                self.m4[a][k] += o.m4[a][k];
+            }
         }
         self
     }
@@ -317,34 +411,62 @@ impl Moments {
 
 /// The far field of a cluster as the coefficients of one evaluation, so that a target costs a
 /// few short dot products. With `r = p − c`, the expansion of the module docs,
-/// `W[a][m] = Σ α_a ∂_m G(r − d)` to the fourth derivatives of `G`
-/// (`∂⁴G = 105 rrrr/r⁹ − 15 (δ rr, 6 terms)/r⁷ + 3 (δδ, 3 terms)/r⁵`), is
+/// `W[a][m] = Σ_n (−1)ⁿ/n! Mn · ∂ⁿ ∂_m G(r)` for `n ≤ 4` (moments of component `a`), with
+/// `∂⁴G = 105 rrrr/r⁹ − 15 (δ rr, 6 terms)/r⁷ + 3 (δδ, 3 terms)/r⁵` and
+/// `∂⁵G = −945 rrrrr/r¹¹ + 105 (δ rrr, 10 terms)/r⁹ − 15 (δδ r, 15 terms)/r⁷`, is
 /// `W[a][m] = R_a r_m + X[a][m]` with
 ///
-/// * `R_a = −M0 /r³ − 3 M1·r /r⁵ + 1.5 tr M2 /r⁵ − 7.5 r·M2·r /r⁷ + 7.5 (tr M3)·r /r⁷
-///   − 17.5 M3·rrr /r⁹`,
-/// * `X[a][m] = M1_m /r³ + 3 (M2 r)_m /r⁵ − 1.5 (tr M3)_m /r⁵ + 7.5 (M3 rr)_m /r⁷`
+/// * `R_a = −M0 /r³ − 3 M1·r /r⁵ + 1.5 T2 /r⁵ − 7.5 r·M2·r /r⁷ + 7.5 T3·r /r⁷ − 1.875 T4 /r⁷
+///   − 17.5 M3·rrr /r⁹ + 26.25 r·T4·r /r⁹ − 39.375 M4·rrrr /r¹¹`,
+/// * `X[a][m] = M1_m /r³ + 3 (M2 r)_m /r⁵ − 1.5 (T3)_m /r⁵ + 7.5 (M3 rr)_m /r⁷
+///   − 7.5 (T4 r)_m /r⁷ + 17.5 (M4 rrr)_m /r⁹`
 ///
-/// (moments of component `a`, `tr M3` the trace over two indices), and the velocity
+/// (`T2`, `T3`, `T4` the traces of `M2`, `M3`, `M4` over one pair of indices, `T4` without
+/// indices its double trace), and the velocity
 /// `v_i = −(1/4π) ε_{iam} W[a][m] = −(1/4π) ((R × r)_i + ε_{iam} X[a][m])`. The constant
-/// factors, the trace terms and the Levi-Civita contraction of `X` are folded in here.
+/// factors, the traces and the Levi-Civita contraction of `X` are folded in here.
 #[derive(Debug, Clone, Copy, Default)]
 struct FarField {
     centre: V3,
-    /// Per `a`: the coefficients of `R_a` of `1/r³`, of `r/r⁵`, the constant of `1/r⁵`, of
-    /// `rr/r⁷` (as [`SYM2_COMPONENTS`], off-diagonals doubled), of `r/r⁷` and of `rrr/r⁹`.
+    /// Per `a`, the coefficients in `R_a`: `r3` of `1/r³`; `r5` of `r/r⁵`, `r5c` the constant
+    /// of `1/r⁵`; `r7` of `rr/r⁷` (as [`SYM2_COMPONENTS`], off-diagonals doubled), `r7r` of
+    /// `r/r⁷`, `r7c` the constant; `r9` of `rrr/r⁹` (as [`SYM3_COMPONENTS`], with their
+    /// multiplicities), `r9q` of `rr/r⁹`; `r11` of `rrrr/r¹¹` (as [`SYM4_COMPONENTS`]).
     r3: V3,
     r5: [V3; 3],
     r5c: V3,
     r7: [[f64; 6]; 3],
     r7r: [V3; 3],
+    r7c: V3,
     r9: [[f64; 10]; 3],
-    /// Per `i`: the coefficients of `ε X` of `1/r³`, of `r/r⁵`, the constant of `1/r⁵` and of
-    /// `rr/r⁷`.
+    r9q: [[f64; 6]; 3],
+    r11: [[f64; 15]; 3],
+    /// Per `i`, the coefficients in `ε_{iam} X[a][m]`: `x3` of `1/r³`; `x5` of `r/r⁵`, `x5c`
+    /// the constant; `x7` of `rr/r⁷`, `x7r` of `r/r⁷`; `x9` of `rrr/r⁹`.
     x3: V3,
     x5: [V3; 3],
     x5c: V3,
     x7: [[f64; 6]; 3],
+    x7r: [V3; 3],
+    x9: [[f64; 10]; 3],
+}
+
+#[inline(always)]
+fn dotn<const N: usize>(c: &[f64; N], v: &[f64; N]) -> f64 {
+    let mut sum = 0.0;
+    for k in 0..N {
+        sum += c[k] * v[k];
+    }
+    sum
+}
+
+/// Off-diagonal components of a symmetric 2-tensor count twice in a full contraction.
+fn sym2_multiplicity(k: usize) -> f64 {
+    if k < 3 {
+        1.0
+    } else {
+        2.0
+    }
 }
 
 impl FarField {
@@ -355,22 +477,31 @@ impl FarField {
             centre,
             ..Default::default()
         };
-        // tr M3 per a: (tr M3)_m = Σ_l M3(l, l, m).
-        let mut tr3 = [[0.0; 3]; 3];
+        // Traces per a: T3_m = Σ_l M3(l l m), T4_jl = Σ_i M4(i i j l), TT4 = Σ_j T4_jj.
+        let mut t3 = [[0.0; 3]; 3];
+        let mut t4 = [[0.0; 6]; 3];
         for a in 0..3 {
             for mm in 0..3 {
-                tr3[a][mm] = (0..3).map(|l| m.m3[a][sym3(l, l, mm)]).sum();
+                t3[a][mm] = (0..3).map(|l| m.m3[a][sym3(l, l, mm)]).sum();
             }
+            for (k, &[j, l]) in SYM2_COMPONENTS.iter().enumerate() {
+                t4[a][k] = (0..3).map(|i| m.m4[a][sym4(i, i, j, l)]).sum();
+            }
+            let tt4 = t4[a][0] + t4[a][1] + t4[a][2];
             f.r3[a] = -s * m.m0[a];
             f.r5[a] = m.m1[a].map(|x| -3.0 * s * x);
             f.r5c[a] = 1.5 * s * (m.m2[a][0] + m.m2[a][1] + m.m2[a][2]);
-            for (k, &[j, l]) in SYM2_COMPONENTS.iter().enumerate() {
-                let twice = if j == l { 1.0 } else { 2.0 };
-                f.r7[a][k] = -7.5 * s * twice * m.m2[a][k];
+            for k in 0..6 {
+                f.r7[a][k] = -7.5 * s * sym2_multiplicity(k) * m.m2[a][k];
+                f.r9q[a][k] = 26.25 * s * sym2_multiplicity(k) * t4[a][k];
             }
-            f.r7r[a] = tr3[a].map(|x| 7.5 * s * x);
+            f.r7r[a] = t3[a].map(|x| 7.5 * s * x);
+            f.r7c[a] = -1.875 * s * tt4;
             for k in 0..10 {
                 f.r9[a][k] = -17.5 * s * SYM3_MULTIPLICITY[k] * m.m3[a][k];
+            }
+            for k in 0..15 {
+                f.r11[a][k] = -39.375 * s * SYM4_MULTIPLICITY[k] * m.m4[a][k];
             }
         }
         for (i, terms) in LEVI_CIVITA.iter().enumerate() {
@@ -379,15 +510,45 @@ impl FarField {
                 f.x3[i] += g * m.m1[a][mm];
                 for j in 0..3 {
                     f.x5[i][j] += 3.0 * g * m.m2[a][sym2(mm, j)];
+                    f.x7r[i][j] += -7.5 * g * t4[a][sym2(mm, j)];
                 }
-                f.x5c[i] += -1.5 * g * tr3[a][mm];
+                f.x5c[i] += -1.5 * g * t3[a][mm];
                 for (k, &[j, l]) in SYM2_COMPONENTS.iter().enumerate() {
-                    let twice = if j == l { 1.0 } else { 2.0 };
-                    f.x7[i][k] += 7.5 * g * twice * m.m3[a][sym3(mm, j, l)];
+                    f.x7[i][k] += 7.5 * g * sym2_multiplicity(k) * m.m3[a][sym3(mm, j, l)];
+                }
+                for (k, &[j, l, q]) in SYM3_COMPONENTS.iter().enumerate() {
+                    f.x9[i][k] += 17.5 * g * SYM3_MULTIPLICITY[k] * m.m4[a][sym4(mm, j, l, q)];
                 }
             }
         }
         f
+    }
+
+    /// `R_a` at `r` from the monomials `rr`, `rrr`, `rrrr` and the odd powers `ir` of `1/r`.
+    #[inline(always)]
+    fn radial(
+        &self,
+        a: usize,
+        r: V3,
+        rr: &[f64; 6],
+        rrr: &[f64; 10],
+        rrrr: &[f64; 15],
+        ir: &[f64; 5],
+    ) -> f64 {
+        self.r3[a] * ir[0]
+            + (dot(self.r5[a], r) + self.r5c[a]) * ir[1]
+            + (dotn(&self.r7[a], rr) + dot(self.r7r[a], r) + self.r7c[a]) * ir[2]
+            + (dotn(&self.r9[a], rrr) + dotn(&self.r9q[a], rr)) * ir[3]
+            + dotn(&self.r11[a], rrrr) * ir[4]
+    }
+
+    /// `ε_{iam} X[a][m]` at `r` (arguments as for [`FarField::radial`]).
+    #[inline(always)]
+    fn linear(&self, i: usize, r: V3, rr: &[f64; 6], rrr: &[f64; 10], ir: &[f64; 5]) -> f64 {
+        self.x3[i] * ir[0]
+            + (dot(self.x5[i], r) + self.x5c[i]) * ir[1]
+            + (dotn(&self.x7[i], rr) + dot(self.x7r[i], r)) * ir[2]
+            + dotn(&self.x9[i], rrr) * ir[3]
     }
 
     /// Velocity \[m/s\] at offset `r = p − c` from the centre.
@@ -399,6 +560,8 @@ impl FarField {
         let ir5 = ir3 * ir2;
         let ir7 = ir5 * ir2;
         let ir9 = ir7 * ir2;
+        let ir11 = ir9 * ir2;
+        // Monomials in the orders of SYM2_COMPONENTS, SYM3_COMPONENTS and SYM4_COMPONENTS.
         let rr = [x * x, y * y, z * z, x * y, x * z, y * z];
         let rrr = [
             rr[0] * x,
@@ -412,24 +575,33 @@ impl FarField {
             rr[2] * y,
             rr[3] * z,
         ];
-        let dot6 = |c: &[f64; 6]| {
-            c[0] * rr[0] + c[1] * rr[1] + c[2] * rr[2] + c[3] * rr[3] + c[4] * rr[4] + c[5] * rr[5]
-        };
-        let radial = |a: usize| {
-            let cubic: f64 = (0..10).map(|k| self.r9[a][k] * rrr[k]).sum();
-            self.r3[a] * ir3
-                + (dot(self.r5[a], r) + self.r5c[a]) * ir5
-                + (dot6(&self.r7[a]) + dot(self.r7r[a], r)) * ir7
-                + cubic * ir9
-        };
-        let ra = [radial(0), radial(1), radial(2)];
-        let lin = |i: usize| {
-            self.x3[i] * ir3 + (dot(self.x5[i], r) + self.x5c[i]) * ir5 + dot6(&self.x7[i]) * ir7
-        };
+        let rrrr = [
+            rr[0] * rr[0],
+            rr[1] * rr[1],
+            rr[2] * rr[2],
+            rr[0] * rr[3],
+            rr[0] * rr[4],
+            rr[1] * rr[3],
+            rr[1] * rr[5],
+            rr[2] * rr[4],
+            rr[2] * rr[5],
+            rr[0] * rr[1],
+            rr[0] * rr[2],
+            rr[1] * rr[2],
+            rr[0] * rr[5],
+            rr[1] * rr[4],
+            rr[2] * rr[3],
+        ];
+        let ir = [ir3, ir5, ir7, ir9, ir11];
+        let ra = [
+            self.radial(0, r, &rr, &rrr, &rrrr, &ir),
+            self.radial(1, r, &rr, &rrr, &rrrr, &ir),
+            self.radial(2, r, &rr, &rrr, &rrrr, &ir),
+        ];
         [
-            ra[1] * z - ra[2] * y + lin(0),
-            ra[2] * x - ra[0] * z + lin(1),
-            ra[0] * y - ra[1] * x + lin(2),
+            ra[1] * z - ra[2] * y + self.linear(0, r, &rr, &rrr, &ir),
+            ra[2] * x - ra[0] * z + self.linear(1, r, &rr, &rrr, &ir),
+            ra[0] * y - ra[1] * x + self.linear(2, r, &rr, &rrr, &ir),
         ]
     }
 }
