@@ -174,19 +174,6 @@ impl Segment {
 /// Index pairs of the 6 components of a symmetric 2-tensor: (xx, yy, zz, xy, xz, yz).
 const SYM2_COMPONENTS: [[usize; 2]; 6] = [[0, 0], [1, 1], [2, 2], [0, 1], [0, 2], [1, 2]];
 
-/// Component of the symmetric 2-tensor entry `(j, l)` in [`SYM2_COMPONENTS`].
-const fn sym2(j: usize, l: usize) -> usize {
-    let (a, b) = if j <= l { (j, l) } else { (l, j) };
-    match (a, b) {
-        (0, 0) => 0,
-        (1, 1) => 1,
-        (2, 2) => 2,
-        (0, 1) => 3,
-        (0, 2) => 4,
-        _ => 5,
-    }
-}
-
 /// Representative index triples of the 10 components of a symmetric 3-tensor.
 const SYM3_COMPONENTS: [[usize; 3]; 10] = [
     [0, 0, 0],
@@ -203,32 +190,6 @@ const SYM3_COMPONENTS: [[usize; 3]; 10] = [
 
 /// Number of index triples that [`SYM3_COMPONENTS`]`[k]` stands for in a full contraction.
 const SYM3_MULTIPLICITY: [f64; 10] = [1.0, 1.0, 1.0, 3.0, 3.0, 3.0, 3.0, 3.0, 3.0, 6.0];
-
-/// Component of the symmetric 3-tensor entry `(j, l, q)` in [`SYM3_COMPONENTS`].
-const fn sym3(j: usize, l: usize, q: usize) -> usize {
-    let (mut a, mut b, mut c) = (j, l, q);
-    if a > b {
-        (a, b) = (b, a);
-    }
-    if b > c {
-        (b, c) = (c, b);
-    }
-    if a > b {
-        (a, b) = (b, a);
-    }
-    match (a, b, c) {
-        (0, 0, 0) => 0,
-        (1, 1, 1) => 1,
-        (2, 2, 2) => 2,
-        (0, 0, 1) => 3,
-        (0, 0, 2) => 4,
-        (0, 1, 1) => 5,
-        (1, 1, 2) => 6,
-        (0, 2, 2) => 7,
-        (1, 2, 2) => 8,
-        _ => 9,
-    }
-}
 
 /// Representative index quadruples of the 15 components of a symmetric 4-tensor.
 const SYM4_COMPONENTS: [[usize; 4]; 15] = [
@@ -254,30 +215,45 @@ const SYM4_MULTIPLICITY: [f64; 15] = [
     1.0, 1.0, 1.0, 4.0, 4.0, 4.0, 4.0, 4.0, 4.0, 6.0, 6.0, 6.0, 12.0, 12.0, 12.0,
 ];
 
+/// How often each of the indices 0, 1, 2 occurs in `idx`.
+const fn index_counts(idx: &[usize]) -> [usize; 3] {
+    let mut n = [0; 3];
+    let mut k = 0;
+    while k < idx.len() {
+        n[idx[k]] += 1;
+        k += 1;
+    }
+    n
+}
+
+/// Position in `table` of the symmetric-tensor component that the index tuple `idx` is an
+/// entry of: the representative with the same index counts.
+const fn component<const K: usize>(table: &[[usize; K]], idx: [usize; K]) -> usize {
+    let want = index_counts(&idx);
+    let mut c = 0;
+    while c < table.len() {
+        let have = index_counts(&table[c]);
+        if have[0] == want[0] && have[1] == want[1] && have[2] == want[2] {
+            return c;
+        }
+        c += 1;
+    }
+    panic!("the table lists every component")
+}
+
+/// Component of the symmetric 2-tensor entry `(j, l)` in [`SYM2_COMPONENTS`].
+const fn sym2(j: usize, l: usize) -> usize {
+    component(&SYM2_COMPONENTS, [j, l])
+}
+
+/// Component of the symmetric 3-tensor entry `(j, l, q)` in [`SYM3_COMPONENTS`].
+const fn sym3(j: usize, l: usize, q: usize) -> usize {
+    component(&SYM3_COMPONENTS, [j, l, q])
+}
+
 /// Component of the symmetric 4-tensor entry `(i, j, k, l)` in [`SYM4_COMPONENTS`].
 const fn sym4(i: usize, j: usize, k: usize, l: usize) -> usize {
-    let mut n = [0usize; 3];
-    n[i] += 1;
-    n[j] += 1;
-    n[k] += 1;
-    n[l] += 1;
-    match (n[0], n[1], n[2]) {
-        (4, 0, 0) => 0,
-        (0, 4, 0) => 1,
-        (0, 0, 4) => 2,
-        (3, 1, 0) => 3,
-        (3, 0, 1) => 4,
-        (1, 3, 0) => 5,
-        (0, 3, 1) => 6,
-        (1, 0, 3) => 7,
-        (0, 1, 3) => 8,
-        (2, 2, 0) => 9,
-        (2, 0, 2) => 10,
-        (0, 2, 2) => 11,
-        (2, 1, 1) => 12,
-        (1, 2, 1) => 13,
-        _ => 14,
-    }
+    component(&SYM4_COMPONENTS, [i, j, k, l])
 }
 
 /// The terms `(a, m, sign)` of the Levi-Civita contraction `Σ ε_{iam} W[a][m]` for each `i`.
