@@ -3,7 +3,9 @@
 //! default tolerance and two looser ones, on the default rayon pool (all cores).
 //! Direct summation costs the same for every target, so for large wakes it is timed on a sample
 //! of targets and scaled to all of them; the errors are measured on the same sample. Each time
-//! is the best of a few runs (direct 3, tree 2), the one least disturbed by other load.
+//! is the best of a few runs (direct 3, tree 2), the one least disturbed by other load; the
+//! speed-up is given in wall time and in CPU time of all threads, which other programs on the
+//! machine disturb far less.
 //! `cargo bench -p nansi-uvlm --bench tree_induction [-- RINGS [TOLERANCE]]`: all sizes and
 //! tolerances, or only the given ones (for profiling).
 
@@ -61,8 +63,8 @@ fn main() {
         Some(&t) => vec![t],
         None => vec![1e-3, 1e-5, InductionParams::default().tolerance],
     };
-    println!("| rings | segments | targets | direct [s] | tolerance | tree [s] | speed-up | RMS error | max error | RMS error, no core | tree s per ring |");
-    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("| rings | segments | targets | direct [s] | tolerance | tree [s] | speed-up | speed-up, CPU time | RMS error | max error | RMS error, no core | tree s per ring |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
     for &rings in &sizes {
         let grid = wake(rings / cols, cols);
         let mut targets = Vec::new();
@@ -77,10 +79,11 @@ fn main() {
             v
         };
         let direct = direct_at(rc);
-        let t_direct = best_of(3, || {
+        let scale = targets.len() as f64 / sample.len() as f64;
+        let (t_direct, c_direct) = best_of(3, || {
             direct_at(rc);
-        }) * targets.len() as f64
-            / sample.len() as f64;
+        });
+        let (t_direct, c_direct) = (t_direct * scale, c_direct * scale);
         // Without a core the direct kernel drops no far segment whose line passes within rc of
         // a target (the cut-off's artefact, which a multipole does not see): the error left is
         // the tree code's own.
@@ -92,7 +95,7 @@ fn main() {
                 ..Default::default()
             };
             let ev = p.evaluator(1, 1);
-            let t_tree = best_of(2, || {
+            let (t_tree, c_tree) = best_of(2, || {
                 let mut all = vec![[0.0; 3]; targets.len()];
                 ev.add_velocities(&[&grid], model, rc, &targets, &mut all);
             });
@@ -104,25 +107,42 @@ fn main() {
             let (rms, max) = errors(&tree_at(rc), &direct);
             let (rms_no_core, _) = errors(&tree_at(0.0), &direct_no_core);
             println!(
-                "| {rings} | {} | {} | {t_direct:.3e} | {tolerance:.0e} | {t_tree:.3e} | {:.1} | {rms:.2e} | {max:.2e} | {rms_no_core:.2e} | {:.2e} |",
+                "| {rings} | {} | {} | {t_direct:.3e} | {tolerance:.0e} | {t_tree:.3e} | {:.1} | {:.1} | {rms:.2e} | {max:.2e} | {rms_no_core:.2e} | {:.2e} |",
                 grid.segment_count(),
                 targets.len(),
                 t_direct / t_tree,
+                c_direct / c_tree,
                 t_tree / rings as f64
             );
         }
     }
 }
 
-/// Shortest wall time \[s\] of `runs` runs of `f`: the least disturbed by other load.
-fn best_of(runs: usize, mut f: impl FnMut()) -> f64 {
+/// Shortest wall time and shortest CPU time of the process (all its threads) \[s\] of `runs`
+/// runs of `f`: the least disturbed by other load.
+fn best_of(runs: usize, mut f: impl FnMut()) -> (f64, f64) {
     (0..runs)
         .map(|_| {
-            let t0 = Instant::now();
+            let (t0, c0) = (Instant::now(), cpu_time());
             f();
-            t0.elapsed().as_secs_f64()
+            (t0.elapsed().as_secs_f64(), cpu_time() - c0)
         })
-        .fold(f64::INFINITY, f64::min)
+        .fold((f64::INFINITY, f64::INFINITY), |(w, c), (wi, ci)| {
+            (w.min(wi), c.min(ci))
+        })
+}
+
+/// CPU time \[s\] of all threads of this process so far (Linux `schedstat`, nanoseconds; NaN
+/// elsewhere). Unlike wall time it does not count the time other programs hold the cores.
+fn cpu_time() -> f64 {
+    let Ok(tasks) = std::fs::read_dir("/proc/self/task") else {
+        return f64::NAN;
+    };
+    tasks
+        .filter_map(|t| std::fs::read_to_string(t.ok()?.path().join("schedstat")).ok())
+        .filter_map(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+        .sum::<f64>()
+        * 1e-9
 }
 
 /// Relative RMS error of `tree` against `direct` and its maximum error relative to the RMS
