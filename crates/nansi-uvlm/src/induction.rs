@@ -70,8 +70,8 @@ pub struct InductionParams {
     /// tests (rect-ar8, a HALE-like half wing) move by less than 1e-7 relative.
     pub tolerance: f64,
     /// Segment-target pairs from which [`Induction::Auto`] uses the tree code \[-\]. Default
-    /// 1e8: at the default tolerance the tree code runs 0.9x as fast as direct summation at
-    /// 2e6 pairs and 1.6x as fast at 2e8 (`benches/tree_induction.rs`).
+    /// 1e8: at the default tolerance the tree code runs 0.6x as fast as direct summation at
+    /// 2e6 pairs and 2.1x as fast at 2e8 (`benches/tree_induction.rs`, CPU time).
     pub auto_min_work: f64,
 }
 
