@@ -828,14 +828,19 @@ fn add_block(
             // Right pushed first so the left child is visited first: a fixed order.
             stack.push(r);
             stack.push(l);
-        } else if node.chunks.start == run.end {
-            run.end = node.chunks.end;
         } else {
-            add_induced_velocities_serial(&tree.near, run, model, rc, pts, out);
-            run = node.chunks.clone();
+            if node.chunks.start != run.end {
+                if !run.is_empty() {
+                    add_induced_velocities_serial(&tree.near, run, model, rc, pts, out);
+                }
+                run = node.chunks.start..node.chunks.start;
+            }
+            run.end = node.chunks.end;
         }
     }
-    add_induced_velocities_serial(&tree.near, run, model, rc, pts, out);
+    if !run.is_empty() {
+        add_induced_velocities_serial(&tree.near, run, model, rc, pts, out);
+    }
     for (i, o) in out.iter_mut().enumerate() {
         o[0] += far[0][i];
         o[1] += far[1][i];
