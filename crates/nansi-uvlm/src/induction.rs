@@ -5,20 +5,26 @@
 //! methods, e.g. Winckelmans & Leonard 1993; Lindsay & Krasny 2001 for the vortex-sheet
 //! setting) treats each straight segment `a → b` of circulation Γ as its vorticity moments
 //! about a cluster centre `c`: with `α = Γ (b − a)` at the midpoint `m`, `d = m − c`,
-//! `t = (b − a)` and the exact second moment of a uniform segment,
+//! `t = (b − a)` and the exact moments of a uniform segment `d + u t`, `u ∈ [−1/2, 1/2]`
+//! (`<u²> = 1/12`, `<u⁴> = 1/80`),
 //!
 //! * `M0 = Σ α`, `M1 = Σ α ⊗ d`, `M2 = Σ α ⊗ (d ⊗ d + t ⊗ t / 12)`,
 //!   `M3 = Σ α ⊗ (d ⊗ d ⊗ d + (d ⊗ t ⊗ t + t ⊗ d ⊗ t + t ⊗ t ⊗ d) / 12)`,
+//!   `M4 = Σ α ⊗ (d⊗d⊗d⊗d + (6 placements of t ⊗ t among d ⊗ d) / 12 + t⊗t⊗t⊗t / 80)`,
 //!
 //! and the far field `v(p) = −(1/4π) Σ α × ∇G(p − m)`, `G = 1/|r|`, is its Taylor series in `d`
-//! up to the fourth derivatives of `G` (octupole order). Clusters of vortex rings are
+//! up to the fifth derivatives of `G` (hexadecapole order). Clusters of vortex rings are
 //! dipole-dominated (a closed ring has `M0 = 0`), so the truncation error relative to the field
-//! falls as `θ⁵`. A cluster of radius `s` (every segment
-//! inside the sphere) is accepted for a block of targets whose sphere of radius `s_t` lies at
-//! centre distance `D` when `s ≤ θ (D − s_t)`, so every target sees the cluster under the opening
-//! ratio `θ` or less; otherwise its children are opened, and leaves are summed directly with the
-//! vectorised kernel of [`crate::biot_savart`] and its core model. Vortex cores matter only in the
-//! near field, which is always direct.
+//! falls as `θ⁶`. A parent's moments are its children's, translated exactly to its centre. A
+//! cluster of radius `s` (every segment inside the sphere) is accepted for a block of targets
+//! whose sphere of radius `s_t` lies at centre distance `D` when `s ≤ θ (D − s_t)`, so every
+//! target sees the cluster under the opening ratio `θ` or less; otherwise its children are
+//! opened, and leaves are summed directly with the vectorised kernel of [`crate::biot_savart`]
+//! and its core model. Vortex cores matter only in the near field, which is always direct. (The
+//! Mook cut-off of the direct kernel also drops a far segment whose line, not the segment
+//! itself, passes within the core radius of a target; the multipole keeps its small velocity.
+//! On long straight wakes this difference, not the truncation, can dominate the error against
+//! direct summation: see `benches/tree_induction.rs`.)
 //!
 //! Sources and targets are both sorted into k-d trees (median split of the longest side,
 //! deterministic). Blocks of targets run in parallel on rayon, each with its own fixed traversal
@@ -28,8 +34,10 @@ use crate::biot_savart::{add_grid_velocities, add_induced_velocities_serial, Cor
 use crate::biot_savart::{RingGrid, SegmentSet};
 use crate::error::{positive, Result};
 use crate::vec3::{dot, sub, V3};
+use multiversion::multiversion;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::ops::Range;
 
 const FOUR_PI_INV: f64 = 1.0 / (4.0 * std::f64::consts::PI);
 
@@ -62,8 +70,8 @@ pub struct InductionParams {
     /// tests (rect-ar8, a HALE-like half wing) move by less than 1e-7 relative.
     pub tolerance: f64,
     /// Segment-target pairs from which [`Induction::Auto`] uses the tree code \[-\]. Default
-    /// 1e8: at the default tolerance the tree code runs 0.9x as fast as direct summation at
-    /// 2e6 pairs and 1.6x as fast at 2e8 (`benches/tree_induction.rs`).
+    /// 1e8: at the default tolerance the tree code runs 0.6x as fast as direct summation at
+    /// 2e6 pairs and 2.1x as fast at 2e8 (`benches/tree_induction.rs`, CPU time).
     pub auto_min_work: f64,
 }
 
@@ -85,11 +93,12 @@ impl InductionParams {
         Ok(())
     }
 
-    /// Barnes–Hut opening ratio for the tolerance, `θ = (tolerance / 0.03)^(1/5)`, at most 0.7.
-    /// On the tests' wakes (random, clustered, rolled-up) the RMS error of the octupole
-    /// expansion grows as `C θ⁵` with `C` from 0.01 to 0.022; 0.03 covers the worst of them.
+    /// Barnes–Hut opening ratio for the tolerance, `θ = (tolerance / 0.04)^(1/6)`, at most 0.7.
+    /// On the tests' wakes (random, clustered, rolled-up, at tolerances 1e-3 to 1e-7) the RMS
+    /// error of the hexadecapole expansion is `C θ⁶` with `C` from 0.0007 to 0.013; 0.04 leaves
+    /// a factor 3 over the worst of them.
     pub fn opening_ratio(&self) -> f64 {
-        (self.tolerance / 0.03).powf(0.2).min(0.7)
+        (self.tolerance / 0.04).powf(1.0 / 6.0).min(0.7)
     }
 
     /// The evaluator for `segments` sources and `targets` targets.
@@ -162,6 +171,9 @@ impl Segment {
     }
 }
 
+/// Index pairs of the 6 components of a symmetric 2-tensor: (xx, yy, zz, xy, xz, yz).
+const SYM2_COMPONENTS: [[usize; 2]; 6] = [[0, 0], [1, 1], [2, 2], [0, 1], [0, 2], [1, 2]];
+
 /// Representative index triples of the 10 components of a symmetric 3-tensor.
 const SYM3_COMPONENTS: [[usize; 3]; 10] = [
     [0, 0, 0],
@@ -176,66 +188,125 @@ const SYM3_COMPONENTS: [[usize; 3]; 10] = [
     [0, 1, 2],
 ];
 
-/// Component of the symmetric 3-tensor entry `(j, l, q)` in [`SYM3_COMPONENTS`].
-const fn sym3(j: usize, l: usize, q: usize) -> usize {
-    let (mut a, mut b, mut c) = (j, l, q);
-    if a > b {
-        (a, b) = (b, a);
+/// Number of index triples that [`SYM3_COMPONENTS`]`[k]` stands for in a full contraction.
+const SYM3_MULTIPLICITY: [f64; 10] = [1.0, 1.0, 1.0, 3.0, 3.0, 3.0, 3.0, 3.0, 3.0, 6.0];
+
+/// Representative index quadruples of the 15 components of a symmetric 4-tensor.
+const SYM4_COMPONENTS: [[usize; 4]; 15] = [
+    [0, 0, 0, 0],
+    [1, 1, 1, 1],
+    [2, 2, 2, 2],
+    [0, 0, 0, 1],
+    [0, 0, 0, 2],
+    [0, 1, 1, 1],
+    [1, 1, 1, 2],
+    [0, 2, 2, 2],
+    [1, 2, 2, 2],
+    [0, 0, 1, 1],
+    [0, 0, 2, 2],
+    [1, 1, 2, 2],
+    [0, 0, 1, 2],
+    [0, 1, 1, 2],
+    [0, 1, 2, 2],
+];
+
+/// Number of index quadruples that [`SYM4_COMPONENTS`]`[k]` stands for in a full contraction.
+const SYM4_MULTIPLICITY: [f64; 15] = [
+    1.0, 1.0, 1.0, 4.0, 4.0, 4.0, 4.0, 4.0, 4.0, 6.0, 6.0, 6.0, 12.0, 12.0, 12.0,
+];
+
+/// How often each of the indices 0, 1, 2 occurs in `idx`.
+const fn index_counts(idx: &[usize]) -> [usize; 3] {
+    let mut n = [0; 3];
+    let mut k = 0;
+    while k < idx.len() {
+        n[idx[k]] += 1;
+        k += 1;
     }
-    if b > c {
-        (b, c) = (c, b);
-    }
-    if a > b {
-        (a, b) = (b, a);
-    }
-    match (a, b, c) {
-        (0, 0, 0) => 0,
-        (1, 1, 1) => 1,
-        (2, 2, 2) => 2,
-        (0, 0, 1) => 3,
-        (0, 0, 2) => 4,
-        (0, 1, 1) => 5,
-        (1, 1, 2) => 6,
-        (0, 2, 2) => 7,
-        (1, 2, 2) => 8,
-        _ => 9,
-    }
+    n
 }
 
+/// Position in `table` of the symmetric-tensor component that the index tuple `idx` is an
+/// entry of: the representative with the same index counts.
+const fn component<const K: usize>(table: &[[usize; K]], idx: [usize; K]) -> usize {
+    let want = index_counts(&idx);
+    let mut c = 0;
+    while c < table.len() {
+        let have = index_counts(&table[c]);
+        if have[0] == want[0] && have[1] == want[1] && have[2] == want[2] {
+            return c;
+        }
+        c += 1;
+    }
+    panic!("the table lists every component")
+}
+
+/// Component of the symmetric 2-tensor entry `(j, l)` in [`SYM2_COMPONENTS`].
+const fn sym2(j: usize, l: usize) -> usize {
+    component(&SYM2_COMPONENTS, [j, l])
+}
+
+/// Component of the symmetric 3-tensor entry `(j, l, q)` in [`SYM3_COMPONENTS`].
+const fn sym3(j: usize, l: usize, q: usize) -> usize {
+    component(&SYM3_COMPONENTS, [j, l, q])
+}
+
+/// Component of the symmetric 4-tensor entry `(i, j, k, l)` in [`SYM4_COMPONENTS`].
+const fn sym4(i: usize, j: usize, k: usize, l: usize) -> usize {
+    component(&SYM4_COMPONENTS, [i, j, k, l])
+}
+
+/// The terms `(a, m, sign)` of the Levi-Civita contraction `Σ ε_{iam} W[a][m]` for each `i`.
+const LEVI_CIVITA: [[(usize, usize, f64); 2]; 3] = [
+    [(1, 2, 1.0), (2, 1, -1.0)],
+    [(2, 0, 1.0), (0, 2, -1.0)],
+    [(0, 1, 1.0), (1, 0, -1.0)],
+];
+
 /// Multipole moments of a cluster about its centre (see the module docs). `m2[a]` holds the
-/// symmetric `M2^{a··}` as (xx, yy, zz, xy, xz, yz), `m3[a]` the symmetric
-/// `M3^{a···} = Σ α_a (d ⊗ d ⊗ d + sym(d ⊗ t ⊗ t) / 4)` in the order of [`SYM3_COMPONENTS`].
+/// symmetric `M2^{a··}` in the order of [`SYM2_COMPONENTS`], `m3[a]` the symmetric
+/// `M3^{a···} = Σ α_a (d ⊗ d ⊗ d + sym(d ⊗ t ⊗ t) / 4)` in the order of [`SYM3_COMPONENTS`],
+/// `m4[a]` the symmetric `M4^{a····}` in the order of [`SYM4_COMPONENTS`].
 #[derive(Debug, Clone, Copy, Default)]
 struct Moments {
     m0: V3,
     m1: [V3; 3],
     m2: [[f64; 6]; 3],
     m3: [[f64; 10]; 3],
+    m4: [[f64; 15]; 3],
 }
 
 impl Moments {
     #[allow(clippy::needless_range_loop)] // tensor indices
-    fn of(segments: &[Segment], c: V3) -> Self {
+    fn of<'a>(segments: impl Iterator<Item = &'a Segment>, c: V3) -> Self {
         let mut m = Moments::default();
         for s in segments {
             let t = sub(s.b, s.a);
             let d = sub(s.mid(), c);
-            let q = [
-                d[0] * d[0] + t[0] * t[0] / 12.0,
-                d[1] * d[1] + t[1] * t[1] / 12.0,
-                d[2] * d[2] + t[2] * t[2] / 12.0,
-                d[0] * d[1] + t[0] * t[1] / 12.0,
-                d[0] * d[2] + t[0] * t[2] / 12.0,
-                d[1] * d[2] + t[1] * t[2] / 12.0,
-            ];
+            let q = SYM2_COMPONENTS.map(|[j, l]| d[j] * d[l] + t[j] * t[l] / 12.0);
             // Third moment of the uniform segment d + u t, u in [-1/2, 1/2].
             let o = SYM3_COMPONENTS.map(|[j, l, q]| {
                 d[j] * d[l] * d[q]
                     + (d[j] * t[l] * t[q] + t[j] * d[l] * t[q] + t[j] * t[l] * d[q]) / 12.0
             });
+            // Fourth moment: <u²> = 1/12, <u⁴> = 1/80.
+            let h = SYM4_COMPONENTS.map(|[i, j, k, l]| {
+                d[i] * d[j] * d[k] * d[l]
+                    + (t[i] * t[j] * d[k] * d[l]
+                        + t[i] * t[k] * d[j] * d[l]
+                        + t[i] * t[l] * d[j] * d[k]
+                        + t[j] * t[k] * d[i] * d[l]
+                        + t[j] * t[l] * d[i] * d[k]
+                        + t[k] * t[l] * d[i] * d[j])
+                        / 12.0
+                    + t[i] * t[j] * t[k] * t[l] / 80.0
+            });
             for a in 0..3 {
                 let alpha = s.g * t[a];
                 m.m0[a] += alpha;
+                for (k, hk) in h.iter().enumerate() {
+                    m.m4[a][k] += alpha * hk;
+                }
                 for (k, ok) in o.iter().enumerate() {
                     m.m3[a][k] += alpha * ok;
                 }
@@ -250,74 +321,286 @@ impl Moments {
         m
     }
 
-    /// Velocity \[m/s\] at offset `r = p − c` from the centre.
-    #[inline]
+    /// The moments about a centre `e` \[m\] below this one (each offset `d` becomes `d + e`):
+    /// the exact translation of the moments of a child cluster to its parent's centre, so a
+    /// parent never reads its segments again.
     #[allow(clippy::needless_range_loop)] // tensor indices
+    fn shifted(&self, e: V3) -> Self {
+        let mut m = *self;
+        for a in 0..3 {
+            let (m0, m1, m2, m3) = (self.m0[a], self.m1[a], self.m2[a], self.m3[a]);
+            for j in 0..3 {
+                m.m1[a][j] += m0 * e[j];
+            }
+            for (k, &[j, l]) in SYM2_COMPONENTS.iter().enumerate() {
+                m.m2[a][k] += m1[j] * e[l] + m1[l] * e[j] + m0 * e[j] * e[l];
+            }
+            for (k, &[j, l, q]) in SYM3_COMPONENTS.iter().enumerate() {
+                m.m3[a][k] += e[q] * m2[sym2(j, l)]
+                    + e[l] * m2[sym2(j, q)]
+                    + e[j] * m2[sym2(l, q)]
+                    + m1[j] * e[l] * e[q]
+                    + m1[l] * e[j] * e[q]
+                    + m1[q] * e[j] * e[l]
+                    + m0 * e[j] * e[l] * e[q];
+            }
+            for (k, &[i, j, l, q]) in SYM4_COMPONENTS.iter().enumerate() {
+                m.m4[a][k] += e[i] * m3[sym3(j, l, q)]
+                    + e[j] * m3[sym3(i, l, q)]
+                    + e[l] * m3[sym3(i, j, q)]
+                    + e[q] * m3[sym3(i, j, l)]
+                    + e[i] * e[j] * m2[sym2(l, q)]
+                    + e[i] * e[l] * m2[sym2(j, q)]
+                    + e[i] * e[q] * m2[sym2(j, l)]
+                    + e[j] * e[l] * m2[sym2(i, q)]
+                    + e[j] * e[q] * m2[sym2(i, l)]
+                    + e[l] * e[q] * m2[sym2(i, j)]
+                    + e[j] * e[l] * e[q] * m1[i]
+                    + e[i] * e[l] * e[q] * m1[j]
+                    + e[i] * e[j] * e[q] * m1[l]
+                    + e[i] * e[j] * e[l] * m1[q]
+                    + m0 * e[i] * e[j] * e[l] * e[q];
+            }
+        }
+        m
+    }
+
+    fn plus(mut self, o: &Self) -> Self {
+        for a in 0..3 {
+            self.m0[a] += o.m0[a];
+            for j in 0..3 {
+                self.m1[a][j] += o.m1[a][j];
+            }
+            for k in 0..6 {
+                self.m2[a][k] += o.m2[a][k];
+            }
+            for k in 0..10 {
+                self.m3[a][k] += o.m3[a][k];
+            }
+            for k in 0..15 {
+                self.m4[a][k] += o.m4[a][k];
+            }
+        }
+        self
+    }
+}
+
+/// The far field of a cluster as the coefficients of one evaluation, so that a target costs a
+/// few short dot products. With `r = p − c`, the expansion of the module docs,
+/// `W[a][m] = Σ_n (−1)ⁿ/n! Mn · ∂ⁿ ∂_m G(r)` for `n ≤ 4` (moments of component `a`), with
+/// `∂⁴G = 105 rrrr/r⁹ − 15 (δ rr, 6 terms)/r⁷ + 3 (δδ, 3 terms)/r⁵` and
+/// `∂⁵G = −945 rrrrr/r¹¹ + 105 (δ rrr, 10 terms)/r⁹ − 15 (δδ r, 15 terms)/r⁷`, is
+/// `W[a][m] = R_a r_m + X[a][m]` with
+///
+/// * `R_a = −M0 /r³ − 3 M1·r /r⁵ + 1.5 T2 /r⁵ − 7.5 r·M2·r /r⁷ + 7.5 T3·r /r⁷ − 1.875 T4 /r⁷
+///   − 17.5 M3·rrr /r⁹ + 26.25 r·T4·r /r⁹ − 39.375 M4·rrrr /r¹¹`,
+/// * `X[a][m] = M1_m /r³ + 3 (M2 r)_m /r⁵ − 1.5 (T3)_m /r⁵ + 7.5 (M3 rr)_m /r⁷
+///   − 7.5 (T4 r)_m /r⁷ + 17.5 (M4 rrr)_m /r⁹`
+///
+/// (`T2`, `T3`, `T4` the traces of `M2`, `M3`, `M4` over one pair of indices, `T4` without
+/// indices its double trace), and the velocity
+/// `v_i = −(1/4π) ε_{iam} W[a][m] = −(1/4π) ((R × r)_i + ε_{iam} X[a][m])`. The constant
+/// factors, the traces and the Levi-Civita contraction of `X` are folded in here.
+#[derive(Debug, Clone, Copy, Default)]
+struct FarField {
+    centre: V3,
+    /// Per `a`, the coefficients in `R_a`: `r3` of `1/r³`; `r5` of `r/r⁵`, `r5c` the constant
+    /// of `1/r⁵`; `r7` of `rr/r⁷` (as [`SYM2_COMPONENTS`], off-diagonals doubled), `r7r` of
+    /// `r/r⁷`, `r7c` the constant; `r9` of `rrr/r⁹` (as [`SYM3_COMPONENTS`], with their
+    /// multiplicities), `r9q` of `rr/r⁹`; `r11` of `rrrr/r¹¹` (as [`SYM4_COMPONENTS`]).
+    r3: V3,
+    r5: [V3; 3],
+    r5c: V3,
+    r7: [[f64; 6]; 3],
+    r7r: [V3; 3],
+    r7c: V3,
+    r9: [[f64; 10]; 3],
+    r9q: [[f64; 6]; 3],
+    r11: [[f64; 15]; 3],
+    /// Per `i`, the coefficients in `ε_{iam} X[a][m]`: `x3` of `1/r³`; `x5` of `r/r⁵`, `x5c`
+    /// the constant; `x7` of `rr/r⁷`, `x7r` of `r/r⁷`; `x9` of `rrr/r⁹`.
+    x3: V3,
+    x5: [V3; 3],
+    x5c: V3,
+    x7: [[f64; 6]; 3],
+    x7r: [V3; 3],
+    x9: [[f64; 10]; 3],
+}
+
+#[inline(always)]
+fn dotn<const N: usize>(c: &[f64; N], v: &[f64; N]) -> f64 {
+    let mut sum = 0.0;
+    for k in 0..N {
+        sum += c[k] * v[k];
+    }
+    sum
+}
+
+/// Off-diagonal components of a symmetric 2-tensor count twice in a full contraction.
+fn sym2_multiplicity(k: usize) -> f64 {
+    if k < 3 {
+        1.0
+    } else {
+        2.0
+    }
+}
+
+impl FarField {
+    #[allow(clippy::needless_range_loop)] // tensor indices
+    fn new(m: &Moments, centre: V3) -> Self {
+        let s = -FOUR_PI_INV;
+        let mut f = FarField {
+            centre,
+            ..Default::default()
+        };
+        // Traces per a: T3_m = Σ_l M3(l l m), T4_jl = Σ_i M4(i i j l), TT4 = Σ_j T4_jj.
+        let mut t3 = [[0.0; 3]; 3];
+        let mut t4 = [[0.0; 6]; 3];
+        for a in 0..3 {
+            for mm in 0..3 {
+                t3[a][mm] = (0..3).map(|l| m.m3[a][sym3(l, l, mm)]).sum();
+            }
+            for (k, &[j, l]) in SYM2_COMPONENTS.iter().enumerate() {
+                t4[a][k] = (0..3).map(|i| m.m4[a][sym4(i, i, j, l)]).sum();
+            }
+            let tt4 = t4[a][0] + t4[a][1] + t4[a][2];
+            f.r3[a] = -s * m.m0[a];
+            f.r5[a] = m.m1[a].map(|x| -3.0 * s * x);
+            f.r5c[a] = 1.5 * s * (m.m2[a][0] + m.m2[a][1] + m.m2[a][2]);
+            for k in 0..6 {
+                f.r7[a][k] = -7.5 * s * sym2_multiplicity(k) * m.m2[a][k];
+                f.r9q[a][k] = 26.25 * s * sym2_multiplicity(k) * t4[a][k];
+            }
+            f.r7r[a] = t3[a].map(|x| 7.5 * s * x);
+            f.r7c[a] = -1.875 * s * tt4;
+            for k in 0..10 {
+                f.r9[a][k] = -17.5 * s * SYM3_MULTIPLICITY[k] * m.m3[a][k];
+            }
+            for k in 0..15 {
+                f.r11[a][k] = -39.375 * s * SYM4_MULTIPLICITY[k] * m.m4[a][k];
+            }
+        }
+        for (i, terms) in LEVI_CIVITA.iter().enumerate() {
+            for &(a, mm, sign) in terms {
+                let g = sign * s;
+                f.x3[i] += g * m.m1[a][mm];
+                for j in 0..3 {
+                    f.x5[i][j] += 3.0 * g * m.m2[a][sym2(mm, j)];
+                    f.x7r[i][j] += -7.5 * g * t4[a][sym2(mm, j)];
+                }
+                f.x5c[i] += -1.5 * g * t3[a][mm];
+                for (k, &[j, l]) in SYM2_COMPONENTS.iter().enumerate() {
+                    f.x7[i][k] += 7.5 * g * sym2_multiplicity(k) * m.m3[a][sym3(mm, j, l)];
+                }
+                for (k, &[j, l, q]) in SYM3_COMPONENTS.iter().enumerate() {
+                    f.x9[i][k] += 17.5 * g * SYM3_MULTIPLICITY[k] * m.m4[a][sym4(mm, j, l, q)];
+                }
+            }
+        }
+        f
+    }
+
+    /// `R_a` at `r` from the monomials `rr`, `rrr`, `rrrr` and the odd powers `ir` of `1/r`.
+    #[inline(always)]
+    fn radial(
+        &self,
+        a: usize,
+        r: V3,
+        rr: &[f64; 6],
+        rrr: &[f64; 10],
+        rrrr: &[f64; 15],
+        ir: &[f64; 5],
+    ) -> f64 {
+        self.r3[a] * ir[0]
+            + (dot(self.r5[a], r) + self.r5c[a]) * ir[1]
+            + (dotn(&self.r7[a], rr) + dot(self.r7r[a], r) + self.r7c[a]) * ir[2]
+            + (dotn(&self.r9[a], rrr) + dotn(&self.r9q[a], rr)) * ir[3]
+            + dotn(&self.r11[a], rrrr) * ir[4]
+    }
+
+    /// `ε_{iam} X[a][m]` at `r` (arguments as for [`FarField::radial`]).
+    #[inline(always)]
+    fn linear(&self, i: usize, r: V3, rr: &[f64; 6], rrr: &[f64; 10], ir: &[f64; 5]) -> f64 {
+        self.x3[i] * ir[0]
+            + (dot(self.x5[i], r) + self.x5c[i]) * ir[1]
+            + (dotn(&self.x7[i], rr) + dot(self.x7r[i], r)) * ir[2]
+            + dotn(&self.x9[i], rrr) * ir[3]
+    }
+
+    /// Velocity \[m/s\] at offset `r = p − c` from the centre.
+    #[inline(always)]
     fn velocity(&self, r: V3) -> V3 {
-        let r2 = dot(r, r);
-        let ir2 = 1.0 / r2;
+        let [x, y, z] = r;
+        let ir2 = 1.0 / (x * x + y * y + z * z);
         let ir3 = ir2 * ir2.sqrt();
         let ir5 = ir3 * ir2;
         let ir7 = ir5 * ir2;
         let ir9 = ir7 * ir2;
-        // W[a][m] = Σ α_a ∂_m G(r − d), expanded (module docs) to the fourth derivatives of G:
-        // ∂⁴G = 105 rrrr/r⁹ − 15 (δ rr, 6 terms)/r⁷ + 3 (δδ, 3 terms)/r⁵.
-        let mut w = [[0.0; 3]; 3];
-        for a in 0..3 {
-            let m1 = self.m1[a];
-            let q = self.m2[a];
-            let m1r = dot(m1, r);
-            let m2r = [
-                q[0] * r[0] + q[3] * r[1] + q[4] * r[2],
-                q[3] * r[0] + q[1] * r[1] + q[5] * r[2],
-                q[4] * r[0] + q[5] * r[1] + q[2] * r[2],
-            ];
-            let rm2r = dot(r, m2r);
-            let tr = q[0] + q[1] + q[2];
-            let o = &self.m3[a];
-            let mut orr = [0.0; 3];
-            let mut otr = [0.0; 3];
-            for m in 0..3 {
-                for l in 0..3 {
-                    otr[m] += o[sym3(l, l, m)];
-                    for q in 0..3 {
-                        orr[m] += o[sym3(m, l, q)] * r[l] * r[q];
-                    }
-                }
-            }
-            let rrr = dot(orr, r);
-            let tr3 = dot(otr, r);
-            let radial = -self.m0[a] * ir3 - 3.0 * m1r * ir5 - 7.5 * rm2r * ir7 + 1.5 * tr * ir5
-                - 17.5 * rrr * ir9
-                + 7.5 * tr3 * ir7;
-            for m in 0..3 {
-                w[a][m] = radial * r[m] + m1[m] * ir3 + 3.0 * m2r[m] * ir5 + 7.5 * orr[m] * ir7
-                    - 1.5 * otr[m] * ir5;
-            }
-        }
+        let ir11 = ir9 * ir2;
+        // Monomials in the orders of SYM2_COMPONENTS, SYM3_COMPONENTS and SYM4_COMPONENTS.
+        let rr = [x * x, y * y, z * z, x * y, x * z, y * z];
+        let rrr = [
+            rr[0] * x,
+            rr[1] * y,
+            rr[2] * z,
+            rr[0] * y,
+            rr[0] * z,
+            rr[1] * x,
+            rr[1] * z,
+            rr[2] * x,
+            rr[2] * y,
+            rr[3] * z,
+        ];
+        let rrrr = [
+            rr[0] * rr[0],
+            rr[1] * rr[1],
+            rr[2] * rr[2],
+            rr[0] * rr[3],
+            rr[0] * rr[4],
+            rr[1] * rr[3],
+            rr[1] * rr[5],
+            rr[2] * rr[4],
+            rr[2] * rr[5],
+            rr[0] * rr[1],
+            rr[0] * rr[2],
+            rr[1] * rr[2],
+            rr[0] * rr[5],
+            rr[1] * rr[4],
+            rr[2] * rr[3],
+        ];
+        let ir = [ir3, ir5, ir7, ir9, ir11];
+        let ra = [
+            self.radial(0, r, &rr, &rrr, &rrrr, &ir),
+            self.radial(1, r, &rr, &rrr, &rrrr, &ir),
+            self.radial(2, r, &rr, &rrr, &rrrr, &ir),
+        ];
         [
-            -FOUR_PI_INV * (w[1][2] - w[2][1]),
-            -FOUR_PI_INV * (w[2][0] - w[0][2]),
-            -FOUR_PI_INV * (w[0][1] - w[1][0]),
+            ra[1] * z - ra[2] * y + self.linear(0, r, &rr, &rrr, &ir),
+            ra[2] * x - ra[0] * z + self.linear(1, r, &rr, &rrr, &ir),
+            ra[0] * y - ra[1] * x + self.linear(2, r, &rr, &rrr, &ir),
         ]
     }
 }
 
-/// Node of the source tree: segments `range` of the sorted list, bounding sphere, moments and
-/// children (`None` for a leaf, whose segments are in `leaf`).
-#[derive(Debug)]
+/// Node of the source tree: bounding sphere (centre of the far field, `radius`), far field,
+/// children (`None` for a leaf), its segments `segs` in the tree-ordered list and, for a
+/// leaf, their `chunks` in [`SourceTree::near`].
+#[derive(Debug, Default)]
 struct Node {
-    centre: V3,
     radius: f64,
-    moments: Moments,
+    far: FarField,
     children: Option<[usize; 2]>,
-    leaf: Option<SegmentSet>,
+    segs: Range<usize>,
+    chunks: Range<usize>,
 }
 
-/// k-d tree over the segments of ring lattices.
+/// k-d tree over the segments of ring lattices, nodes in pre-order. The leaves' segments are
+/// stored in one list in the same order, each leaf starting a new chunk of the kernel, so a
+/// run of neighbouring leaves is one contiguous stretch of memory for the near field.
 #[derive(Debug)]
 struct SourceTree {
     nodes: Vec<Node>,
+    near: SegmentSet,
 }
 
 /// Lower and upper corners of the bounding box of `points`.
@@ -357,6 +640,19 @@ fn split_longest<T>(items: &mut [(usize, T)], at: usize, key: impl Fn(&T) -> V3)
     });
 }
 
+/// Segments from which the two halves of a subtree are built on two rayon tasks: below it the
+/// task overhead outweighs the work.
+const PARALLEL_BUILD: usize = 4096;
+
+/// Nodes of the source subtree over `n` segments.
+fn node_count(n: usize) -> usize {
+    if n <= SOURCE_LEAF {
+        1
+    } else {
+        1 + node_count(n / 2) + node_count(n - n / 2)
+    }
+}
+
 impl SourceTree {
     fn new(grids: &[&RingGrid]) -> Self {
         let mut segs: Vec<(usize, Segment)> = Vec::new();
@@ -367,78 +663,71 @@ impl SourceTree {
                 }
             });
         }
-        let mut tree = SourceTree { nodes: Vec::new() };
-        if !segs.is_empty() {
-            tree.build(&mut segs);
+        let mut near = SegmentSet::new();
+        if segs.is_empty() {
+            return SourceTree {
+                nodes: Vec::new(),
+                near,
+            };
         }
-        tree
+        let mut nodes: Vec<Node> = (0..node_count(segs.len()))
+            .map(|_| Node::default())
+            .collect();
+        Self::build(&mut nodes, 0, 0, &mut segs);
+        for node in nodes.iter_mut().filter(|n| n.children.is_none()) {
+            let start = near.pad_chunk();
+            for (_, s) in &segs[node.segs.clone()] {
+                near.push(s.a, s.b, s.g);
+            }
+            node.chunks = start..near.pad_chunk();
+        }
+        SourceTree { nodes, near }
     }
 
-    /// Builds the node of `segs` and its subtree; returns its index.
-    fn build(&mut self, segs: &mut [(usize, Segment)]) -> usize {
+    /// Fills `nodes`, the pre-order subtree of `segs` whose root has index `base` in the tree
+    /// and whose first segment is `first` in the sorted list, and returns the moments of its
+    /// root. The halves of a large subtree are built in parallel into disjoint node ranges, so
+    /// the tree does not depend on the thread count.
+    fn build(
+        nodes: &mut [Node],
+        base: usize,
+        first: usize,
+        segs: &mut [(usize, Segment)],
+    ) -> Moments {
         let centre = box_centre(segs.iter().map(|(_, s)| s.mid()));
         let radius = segs
             .iter()
             .map(|(_, s)| dot(sub(s.mid(), centre), sub(s.mid(), centre)).sqrt() + s.half_length())
             .fold(0.0, f64::max);
-        let plain: Vec<Segment> = segs.iter().map(|(_, s)| *s).collect();
-        let moments = Moments::of(&plain, centre);
-        let k = self.nodes.len();
-        self.nodes.push(Node {
-            centre,
-            radius,
-            moments,
-            children: None,
-            leaf: None,
-        });
-        if segs.len() <= SOURCE_LEAF {
-            let mut set = SegmentSet::new();
-            for s in &plain {
-                set.push(s.a, s.b, s.g);
-            }
-            self.nodes[k].leaf = Some(set);
+        let n = segs.len();
+        let (node, rest) = nodes.split_first_mut().expect("a node per subtree");
+        node.segs = first..first + n;
+        let moments = if n <= SOURCE_LEAF {
+            Moments::of(segs.iter().map(|(_, s)| s), centre)
         } else {
-            let half = segs.len() / 2;
+            let half = n / 2;
             split_longest(segs, half, Segment::mid);
             let (left, right) = segs.split_at_mut(half);
-            let l = self.build(left);
-            let r = self.build(right);
-            self.nodes[k].children = Some([l, r]);
-        }
-        k
-    }
-
-    /// Adds the velocity at the targets `pts` of one block (centre `c`, radius `s`) to `out`.
-    fn add_block(
-        &self,
-        theta: f64,
-        model: CoreModel,
-        rc: f64,
-        block: (V3, f64),
-        pts: &[V3],
-        out: &mut [V3],
-    ) {
-        let (c, s) = block;
-        let mut stack = vec![0usize];
-        while let Some(k) = stack.pop() {
-            let node = &self.nodes[k];
-            let d = sub(node.centre, c);
-            let dist = dot(d, d).sqrt();
-            if node.radius <= theta * (dist - s) {
-                for (p, o) in pts.iter().zip(out.iter_mut()) {
-                    let v = node.moments.velocity(sub(*p, node.centre));
-                    o[0] += v[0];
-                    o[1] += v[1];
-                    o[2] += v[2];
-                }
-            } else if let Some([l, r]) = node.children {
-                // Right pushed first so the left child is visited first: a fixed order.
-                stack.push(r);
-                stack.push(l);
-            } else if let Some(set) = &node.leaf {
-                add_induced_velocities_serial(set, model, rc, pts, out);
-            }
-        }
+            let (ln, rn) = rest.split_at_mut(node_count(half));
+            let (l, r) = (base + 1, base + 1 + ln.len());
+            let (ml, mr) = if n >= PARALLEL_BUILD {
+                rayon::join(
+                    || Self::build(ln, l, first, left),
+                    || Self::build(rn, r, first + half, right),
+                )
+            } else {
+                (
+                    Self::build(ln, l, first, left),
+                    Self::build(rn, r, first + half, right),
+                )
+            };
+            node.children = Some([l, r]);
+            let shift = |child: &Node| sub(child.far.centre, centre);
+            ml.shifted(shift(&ln[0])).plus(&mr.shifted(shift(&rn[0])))
+        };
+        node.radius = radius;
+        node.far = FarField::new(&moments, centre);
+        moments
     }
 
     fn add_velocities(
@@ -457,13 +746,9 @@ impl SourceTree {
         local
             .par_chunks_mut(TARGET_LEAF)
             .zip(blocks.points.par_chunks(TARGET_LEAF))
-            .for_each(|(o, pts)| {
-                let c = box_centre(pts.iter().copied());
-                let s = pts
-                    .iter()
-                    .map(|p| dot(sub(*p, c), sub(*p, c)).sqrt())
-                    .fold(0.0, f64::max);
-                self.add_block(theta, model, rc, (c, s), pts, o);
+            .zip(blocks.lanes.par_iter())
+            .for_each(|((o, pts), lanes)| {
+                add_block(self, theta, model, rc, lanes, pts, o);
             });
         for (v, &i) in local.iter().zip(&blocks.order) {
             out[i][0] += v[0];
@@ -473,20 +758,117 @@ impl SourceTree {
     }
 }
 
+/// One block of targets as lanes (structure of arrays, padded with copies of its last
+/// target) with its bounding sphere.
+#[derive(Debug, Clone, Copy)]
+struct BlockLanes {
+    x: [f64; TARGET_LEAF],
+    y: [f64; TARGET_LEAF],
+    z: [f64; TARGET_LEAF],
+    centre: V3,
+    radius: f64,
+}
+
+impl BlockLanes {
+    fn new(pts: &[V3]) -> Self {
+        let last = *pts.last().expect("blocks are not empty");
+        let lane = |i: usize| pts.get(i).copied().unwrap_or(last);
+        let centre = box_centre(pts.iter().copied());
+        let radius = pts
+            .iter()
+            .map(|p| dot(sub(*p, centre), sub(*p, centre)).sqrt())
+            .fold(0.0, f64::max);
+        Self {
+            x: std::array::from_fn(|i| lane(i)[0]),
+            y: std::array::from_fn(|i| lane(i)[1]),
+            z: std::array::from_fn(|i| lane(i)[2]),
+            centre,
+            radius,
+        }
+    }
+}
+
+/// Adds the velocity at the targets `pts` of one block (as `lanes`) to `out`: accepted
+/// clusters by their far field, lane by lane so that the loop over targets vectorises, other
+/// leaves directly, each run of leaves adjacent in memory in one call of the kernel; a fixed
+/// traversal order.
+#[allow(clippy::needless_range_loop)] // the lane index over parallel arrays vectorises
+#[multiversion(targets(
+    "x86_64+avx512f+avx512vl+avx512dq+avx2+fma+avx",
+    "x86_64+avx2+fma+avx",
+    "aarch64+neon"
+))]
+fn add_block(
+    tree: &SourceTree,
+    theta: f64,
+    model: CoreModel,
+    rc: f64,
+    lanes: &BlockLanes,
+    pts: &[V3],
+    out: &mut [V3],
+) {
+    let mut far = [[0.0; TARGET_LEAF]; 3];
+    let mut run = 0..0;
+    let mut stack = vec![0usize];
+    while let Some(k) = stack.pop() {
+        let node = &tree.nodes[k];
+        let d = sub(node.far.centre, lanes.centre);
+        let dist = dot(d, d).sqrt();
+        if node.radius <= theta * (dist - lanes.radius) {
+            let c = node.far.centre;
+            for i in 0..TARGET_LEAF {
+                let v =
+                    node.far
+                        .velocity([lanes.x[i] - c[0], lanes.y[i] - c[1], lanes.z[i] - c[2]]);
+                far[0][i] += v[0];
+                far[1][i] += v[1];
+                far[2][i] += v[2];
+            }
+        } else if let Some([l, r]) = node.children {
+            // Right pushed first so the left child is visited first: a fixed order.
+            stack.push(r);
+            stack.push(l);
+        } else {
+            if node.chunks.start != run.end {
+                if !run.is_empty() {
+                    add_induced_velocities_serial(&tree.near, run, model, rc, pts, out);
+                }
+                run = node.chunks.start..node.chunks.start;
+            }
+            run.end = node.chunks.end;
+        }
+    }
+    if !run.is_empty() {
+        add_induced_velocities_serial(&tree.near, run, model, rc, pts, out);
+    }
+    for (i, o) in out.iter_mut().enumerate() {
+        o[0] += far[0][i];
+        o[1] += far[1][i];
+        o[2] += far[2][i];
+    }
+}
+
 /// Targets sorted into spatially compact blocks of [`TARGET_LEAF`]: `points[k]` is
-/// `targets[order[k]]`.
+/// `targets[order[k]]`, `lanes[b]` block `b`.
 struct TargetBlocks {
     points: Vec<V3>,
     order: Vec<usize>,
+    lanes: Vec<BlockLanes>,
 }
 
 impl TargetBlocks {
     fn new(targets: &[V3]) -> Self {
         let mut items: Vec<(usize, V3)> = targets.iter().copied().enumerate().collect();
         Self::sort(&mut items);
+        let points: Vec<V3> = items.iter().map(|(_, p)| *p).collect();
+        let lanes = points
+            .par_chunks(TARGET_LEAF)
+            .map(BlockLanes::new)
+            .collect();
         Self {
-            points: items.iter().map(|(_, p)| *p).collect(),
+            points,
             order: items.iter().map(|(i, _)| *i).collect(),
+            lanes,
         }
     }
 
@@ -498,7 +880,11 @@ impl TargetBlocks {
         let at = (items.len().div_ceil(TARGET_LEAF) / 2) * TARGET_LEAF;
         split_longest(items, at, |p| *p);
         let (l, r) = items.split_at_mut(at);
-        Self::sort(l);
-        Self::sort(r);
+        if l.len() + r.len() >= PARALLEL_BUILD {
+            rayon::join(|| Self::sort(l), || Self::sort(r));
+        } else {
+            Self::sort(l);
+            Self::sort(r);
+        }
     }
 }
