@@ -93,12 +93,15 @@ impl InductionParams {
         Ok(())
     }
 
-    /// Barnes–Hut opening ratio for the tolerance, `θ = (tolerance / 0.04)^(1/6)`, at most 0.7.
+    /// Barnes–Hut opening ratio for the tolerance, `θ = (tolerance / 0.1)^(1/6)`, at most 0.7.
     /// On the tests' wakes (random, clustered, rolled-up, at tolerances 1e-3 to 1e-7) the RMS
-    /// error of the hexadecapole expansion is `C θ⁶` with `C` from 0.0007 to 0.013; 0.04 leaves
-    /// a factor 3 over the worst of them.
+    /// error of the hexadecapole expansion is `C θ⁶` with `C` from 0.0007 to 0.013. The margin
+    /// is wider than that because the cut-off core's zero for a segment whose line passes
+    /// within `rc` of a target, however far away, is an error the expansion cannot see: on the
+    /// benchmark's flat wake sheet `C = 0.04` gave 1.14e-7 at a tolerance of 1e-7, `C = 0.1`
+    /// gives 9.4e-8 (`benches/tree_induction.rs`).
     pub fn opening_ratio(&self) -> f64 {
-        (self.tolerance / 0.04).powf(1.0 / 6.0).min(0.7)
+        (self.tolerance / 0.1).powf(1.0 / 6.0).min(0.7)
     }
 
     /// The evaluator for `segments` sources and `targets` targets.
