@@ -23,9 +23,9 @@
 //! the circulation, `ρ Γ₀_net (δV × dl₀)` from the velocity the perturbed circulation induces and
 //! from the surface velocity, and the geometric part at fixed `Γ₀`: panel normals rotating in
 //! the freestream, control points, segments and wake moving. The geometric part is the exact
-//! directional derivative (forward-mode dual numbers) of the same Biot–Savart sums, so it needs
-//! no hand-derived formula; with `Γ₀ = 0` (a symmetric wing at zero incidence) only the
-//! normals' rotation is left. Tests compare every part with central differences of the
+//! directional derivative of the same Biot–Savart sums, from each segment's analytic end-point
+//! Jacobians ([`crate::biot_savart::segment_velocity_gradient`]); with `Γ₀ = 0` (a symmetric
+//! wing at zero incidence) only the normals' rotation is left. Tests compare every part with central differences of the
 //! nonlinear solvers.
 //!
 //! Units SI: positions m, velocities m/s, circulation m²/s, forces N, `s` 1/s.
