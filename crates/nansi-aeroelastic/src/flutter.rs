@@ -41,11 +41,9 @@ use crate::model::AeroelasticModel;
 use crate::statics::{solve_static_aeroelastic, StaticAeroSettings};
 use crate::trim::TrimSettings;
 use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
-use faer::sparse::{SparseColMat, Triplet};
 use faer::{c64, Mat};
 use nalgebra::Vector3;
-use nansi_beam::linearize::{mul_transpose_vec, mul_vec};
+use nansi_beam::eigen::{complex_mul, pencil_lu};
 use nansi_beam::residual::{node_offset, LoadInput};
 use nansi_beam::{BeamState, EigenPair, EigenSettings, Linearization};
 use nansi_uvlm::frequency::{PreparedMotions, SurfaceMotion, C3};
@@ -351,7 +349,7 @@ impl ModalBasis {
             // One inverse-iteration step on (s M + K) refines the right eigenvector (the
             // iterative solution's is good to its tolerance, ~1e-9), and on its transpose gives
             // the left one; the two-sided Rayleigh quotient then gives s to round-off.
-            let lu = complex_pencil_lu(kk, mm, pair.value * (1.0 + 1e-10))?;
+            let lu = pencil_lu(kk, mm, pair.value * (1.0 + 1e-10))?;
             let solve = |rhs: Vec<c64>, transpose: bool| -> Result<Vec<c64>> {
                 let mut w = Mat::<c64>::from_fn(n, 1, |i, _| rhs[i]);
                 if transpose {
@@ -435,45 +433,6 @@ impl ModalBasis {
         }
         out
     }
-}
-
-/// `A x` (or `Aᵀ x`) for a real sparse `A` and a complex `x`.
-fn complex_mul(a: &SparseColMat<usize, f64>, x: &[c64], transpose: bool) -> Vec<c64> {
-    let mul = if transpose {
-        mul_transpose_vec
-    } else {
-        mul_vec
-    };
-    let re: Vec<f64> = x.iter().map(|v| v.re).collect();
-    let im: Vec<f64> = x.iter().map(|v| v.im).collect();
-    mul(a, &re)
-        .into_iter()
-        .zip(mul(a, &im))
-        .map(|(r, i)| c64::new(r, i))
-        .collect()
-}
-
-/// Sparse LU of `K + s M` (complex `s`; the pattern of K contains that of M).
-fn complex_pencil_lu(
-    k: &SparseColMat<usize, f64>,
-    m: &SparseColMat<usize, f64>,
-    s: c64,
-) -> Result<Lu<usize, c64>> {
-    let fail = |e: String| AeroelasticError::invalid("flutter.modes", format!("pencil LU: {e}"));
-    let mut t = Vec::with_capacity(k.compute_nnz() + m.compute_nnz());
-    for (mat, f) in [(k, c64::new(1.0, 0.0)), (m, s)] {
-        let sym = mat.symbolic();
-        let (cp, ri, v) = (sym.col_ptr(), sym.row_idx(), mat.val());
-        for c in 0..mat.ncols() {
-            for q in cp[c]..cp[c + 1] {
-                t.push(Triplet::new(ri[q], c, f * v[q]));
-            }
-        }
-    }
-    let a = SparseColMat::<usize, c64>::try_new_from_triplets(k.nrows(), k.ncols(), &t)
-        .map_err(|e| fail(format!("{e:?}")))?;
-    let symbolic = SymbolicLu::try_new(a.symbolic()).map_err(|e| fail(format!("{e:?}")))?;
-    Lu::try_new_with_symbolic(symbolic, a.as_ref()).map_err(|e| fail(format!("{e:?}")))
 }
 
 /// Modal assurance criterion `|aᴴ b|² / (aᴴa bᴴb)` of two complex shapes.

@@ -426,7 +426,8 @@ fn block_arnoldi(
 }
 
 /// `A z` (or `Aᵀ z`) for a real sparse `A` and a complex vector.
-fn complex_mul(a: &SparseColMat<usize, f64>, z: &[c64], transpose: bool) -> Vec<c64> {
+/// `A z` (or `Aᵀ z` with `transpose`) for a real sparse `A` and a complex `z`.
+pub fn complex_mul(a: &SparseColMat<usize, f64>, z: &[c64], transpose: bool) -> Vec<c64> {
     let re: Vec<f64> = z.iter().map(|v| v.re).collect();
     let im: Vec<f64> = z.iter().map(|v| v.im).collect();
     let mul = if transpose {
@@ -436,6 +437,20 @@ fn complex_mul(a: &SparseColMat<usize, f64>, z: &[c64], transpose: bool) -> Vec<
     };
     let (x, y) = (mul(a, &re), mul(a, &im));
     x.into_iter().zip(y).map(|(x, y)| c64::new(x, y)).collect()
+}
+
+/// Sparse complex LU of the pencil `J + s M` (the pattern of J contains that of M), for
+/// inverse iteration at `s`.
+pub fn pencil_lu(
+    j: &SparseColMat<usize, f64>,
+    m: &SparseColMat<usize, f64>,
+    s: c64,
+) -> Result<faer::sparse::linalg::solvers::Lu<usize, c64>, BeamError> {
+    use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+    let a = pencil(j, m, s, |v| c64::new(v, 0.0))?;
+    let symbolic =
+        SymbolicLu::try_new(a.symbolic()).map_err(|e| BeamError::Linear(format!("{e:?}")))?;
+    Lu::try_new_with_symbolic(symbolic, a.as_ref()).map_err(|e| BeamError::Linear(format!("{e:?}")))
 }
 
 /// Left eigenvectors of the right pairs `(s, φ)`: inverse iteration on the transposed pencil,
@@ -458,13 +473,7 @@ fn left_vectors(
             .take_while(|r| (r.0 - s0).norm() <= 1e3 * CLUSTER * s0.norm())
             .count();
         let near = s0 + c64::new(1e-9 * s0.norm(), 0.0);
-        let a = pencil(&lin.tangent, m, near, |v| c64::new(v, 0.0))?;
-        let lu = faer::sparse::linalg::solvers::Lu::try_new_with_symbolic(
-            faer::sparse::linalg::solvers::SymbolicLu::try_new(a.symbolic())
-                .map_err(|e| BeamError::Linear(format!("{e:?}")))?,
-            a.as_ref(),
-        )
-        .map_err(|e| BeamError::Linear(format!("{e:?}")))?;
+        let lu = pencil_lu(&lin.tangent, m, near)?;
         let mut z: Vec<Vec<c64>> = (0..q)
             .map(|_| {
                 let re = start_vector(&mut seed, n);
