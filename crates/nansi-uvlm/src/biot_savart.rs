@@ -157,33 +157,14 @@ fn segment_velocity_of<const MODEL: u8>(p: V3, a: V3, b: V3, gamma: f64, rc: f64
     }
 }
 
-/// Straight segments with their circulations, structure-of-arrays, for
-/// [`segment_velocities`].
-#[derive(Debug, Clone, Default)]
-struct SegmentArrays {
-    a: [Vec<f64>; 3],
-    b: [Vec<f64>; 3],
-    gamma: Vec<f64>,
-}
-
-impl SegmentArrays {
-    fn push(&mut self, a: V3, b: V3, gamma: f64) {
-        for c in 0..3 {
-            self.a[c].push(a[c]);
-            self.b[c].push(b[c]);
-        }
-        self.gamma.push(gamma);
-    }
-}
-
-/// [`segment_velocity`] at `p` of every segment of `s`, one per entry of `out`, bit for bit
-/// (the same operations lane by lane).
+/// [`segment_velocity`] at `p` of every segment of `s`, one per entry of `out` (`s.len()` of
+/// them), bit for bit (the same operations, lane by lane over each chunk).
 #[multiversion(targets(
     "x86_64+avx512f+avx512vl+avx512dq+avx2+fma+avx",
     "x86_64+avx2+fma+avx",
     "aarch64+neon"
 ))]
-fn segment_velocities(p: V3, s: &SegmentArrays, model: CoreModel, rc: f64, out: &mut [V3]) {
+fn segment_velocities(p: V3, s: &SegmentSet, model: CoreModel, rc: f64, out: &mut [V3]) {
     match model {
         CoreModel::MookCutoff => segment_velocities_of::<0>(p, s, rc, out),
         CoreModel::LambOseen => segment_velocities_of::<1>(p, s, rc, out),
@@ -192,15 +173,13 @@ fn segment_velocities(p: V3, s: &SegmentArrays, model: CoreModel, rc: f64, out: 
 }
 
 #[inline(always)]
-fn segment_velocities_of<const MODEL: u8>(p: V3, s: &SegmentArrays, rc: f64, out: &mut [V3]) {
-    let n = out.len();
-    let [ax, ay, az] = &s.a;
-    let [bx, by, bz] = &s.b;
-    let (ax, ay, az, bx, by, bz) = (&ax[..n], &ay[..n], &az[..n], &bx[..n], &by[..n], &bz[..n]);
-    let g = &s.gamma[..n];
-    for k in 0..n {
-        out[k] =
-            segment_velocity_of::<MODEL>(p, [ax[k], ay[k], az[k]], [bx[k], by[k], bz[k]], g[k], rc);
+fn segment_velocities_of<const MODEL: u8>(p: V3, s: &SegmentSet, rc: f64, out: &mut [V3]) {
+    for (c, o) in s.chunks.iter().zip(out.chunks_mut(LANES)) {
+        let v: [V3; LANES] = std::array::from_fn(|l| {
+            let (a, b) = ([c.xa[l], c.ya[l], c.za[l]], [c.xb[l], c.yb[l], c.zb[l]]);
+            segment_velocity_of::<MODEL>(p, a, b, c.g[l], rc)
+        });
+        o.copy_from_slice(&v[..o.len()]);
     }
 }
 
@@ -208,14 +187,17 @@ fn segment_velocities_of<const MODEL: u8>(p: V3, s: &SegmentArrays, rc: f64, out
 /// `i ≤ rows`, `j ≤ cols`), each edge once, shared by the two rings on its sides: half the
 /// segment evaluations of ring by ring, for influence matrices; with `mirror`, each edge with its
 /// image in `y = 0` of opposite circulation. Reversing a segment negates [`segment_velocity`]
-/// exactly, so summing a ring's edges in its own order ([`RingEdges::ring`]) gives the
+/// exactly, so summing a ring's edges in its own order ([`RingEdges::fold`]) gives the
 /// ring-by-ring sums bit for bit.
 pub(crate) struct RingLattice {
-    rows: usize,
     cols: usize,
+    /// Edges `(i, j) → (i, j+1)` row by row, then `(i, j) → (i+1, j)`.
+    edges: usize,
+    /// Edges `(i, j) → (i, j+1)` of all rows.
+    across: usize,
     mirror: bool,
-    /// Edges `(i, j) → (i, j+1)` row by row, then `(i, j) → (i+1, j)`; then their images.
-    segments: SegmentArrays,
+    /// The edges, then their images.
+    segments: SegmentSet,
 }
 
 impl RingLattice {
@@ -225,24 +207,20 @@ impl RingLattice {
         node: impl Fn(usize, usize) -> V3,
         mirror: bool,
     ) -> Self {
-        let ends: Vec<(V3, V3)> = (0..=rows)
-            .flat_map(|i| (0..cols).map(move |j| (i, j, i, j + 1)))
-            .chain((0..rows).flat_map(|i| (0..=cols).map(move |j| (i, j, i + 1, j))))
-            .map(|(i0, j0, i1, j1)| (node(i0, j0), node(i1, j1)))
-            .collect();
-        let mut segments = SegmentArrays::default();
-        for (a, b) in &ends {
-            segments.push(*a, *b, 1.0);
+        let mut segments = SegmentSet::new();
+        let across = (0..=rows).flat_map(|i| (0..cols).map(move |j| (i, j, i, j + 1)));
+        let along = (0..rows).flat_map(|i| (0..=cols).map(move |j| (i, j, i + 1, j)));
+        for (i0, j0, i1, j1) in across.chain(along) {
+            segments.push(node(i0, j0), node(i1, j1), 1.0);
         }
+        let edges = segments.len();
         if mirror {
-            let m = crate::vec3::mirror_y;
-            for (a, b) in &ends {
-                segments.push(m(*a), m(*b), -1.0);
-            }
+            segments.push_mirror_images();
         }
         Self {
-            rows,
             cols,
+            edges,
+            across: (rows + 1) * cols,
             mirror,
             segments,
         }
@@ -250,53 +228,41 @@ impl RingLattice {
 
     /// The unit-circulation velocities \[m/s\] of every edge at `x`, core `model` of radius
     /// `rc` \[m\].
-    pub(crate) fn at(&self, x: V3, model: CoreModel, rc: f64) -> RingEdges {
-        let mut v = vec![[0.0; 3]; self.segments.gamma.len()];
+    pub(crate) fn at(&self, x: V3, model: CoreModel, rc: f64) -> RingEdges<'_> {
+        let mut v = vec![[0.0; 3]; self.segments.len()];
         segment_velocities(x, &self.segments, model, rc, &mut v);
-        RingEdges {
-            cols: self.cols,
-            across: (self.rows + 1) * self.cols,
-            edges: if self.mirror { v.len() / 2 } else { v.len() },
-            mirror: self.mirror,
-            v,
-        }
+        RingEdges { lattice: self, v }
     }
 }
 
 /// The edge velocities of a [`RingLattice`] at one point.
-pub(crate) struct RingEdges {
-    cols: usize,
-    across: usize,
-    edges: usize,
-    mirror: bool,
+pub(crate) struct RingEdges<'a> {
+    lattice: &'a RingLattice,
     v: Vec<V3>,
 }
 
-impl RingEdges {
-    /// Own and image velocity of edge `e`.
-    fn edge(&self, e: usize) -> [V3; 2] {
-        [
-            self.v[e],
-            if self.mirror {
-                self.v[self.edges + e]
+impl RingEdges<'_> {
+    /// Folds `f` over the unit-circulation velocities of ring `(i, j)`'s edges in its order
+    /// `(i, j) → (i, j+1) → (i+1, j+1) → (i+1, j)`, each edge's own velocity, then its image's.
+    pub(crate) fn fold<T>(&self, i: usize, j: usize, init: T, f: impl Fn(T, V3) -> T) -> T {
+        let l = self.lattice;
+        let c = l.cols;
+        let along = |i: usize, j: usize| l.across + i * (c + 1) + j;
+        let edges = [
+            (i * c + j, 1.0),
+            (along(i, j + 1), 1.0),
+            ((i + 1) * c + j, -1.0),
+            (along(i, j), -1.0),
+        ];
+        edges.iter().fold(init, |acc, &(e, sign)| {
+            let scaled = |v: V3| v.map(|x| sign * x);
+            let acc = f(acc, scaled(self.v[e]));
+            if l.mirror {
+                f(acc, scaled(self.v[l.edges + e]))
             } else {
-                [0.0; 3]
-            },
-        ]
-    }
-
-    /// The edges of ring `(i, j)` in its order `(i, j) → (i, j+1) → (i+1, j+1) → (i+1, j)`,
-    /// each as (own, image).
-    pub(crate) fn ring(&self, i: usize, j: usize) -> [[V3; 2]; 4] {
-        let c = self.cols;
-        let neg = |e: [V3; 2]| e.map(|v| v.map(|x| -x));
-        let along = |i: usize, j: usize| self.across + i * (c + 1) + j;
-        [
-            self.edge(i * c + j),
-            self.edge(along(i, j + 1)),
-            neg(self.edge((i + 1) * c + j)),
-            neg(self.edge(along(i, j))),
-        ]
+                acc
+            }
+        })
     }
 }
 

@@ -188,19 +188,7 @@ impl FrequencyUvlm {
         let grid_v = |x: V3, rings: &RingLattice, rows: usize| {
             let edges = rings.at(x, core, rc);
             (0..rows * ns)
-                .map(|k| {
-                    edges
-                        .ring(k / ns, k % ns)
-                        .iter()
-                        .fold([0.0; 3], |v, [own, image]| {
-                            let v = add(v, *own);
-                            if sym {
-                                add(v, *image)
-                            } else {
-                                v
-                            }
-                        })
-                })
+                .map(|k| edges.fold(k / ns, k % ns, [0.0; 3], add))
                 .collect::<Vec<V3>>()
         };
         let bound_rings = RingLattice::new(nc, ns, |i, j| all_nodes0[i * (ns + 1) + j], sym);

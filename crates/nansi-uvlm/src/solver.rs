@@ -11,7 +11,7 @@
 //! 3. `advance_wake` convects the wake nodes over `dt` (free or prescribed) and sheds a new ring
 //!    row with the current trailing-edge circulations (Kutta condition).
 
-use crate::biot_savart::{RingEdges, RingGrid, RingLattice, VortexCore};
+use crate::biot_savart::{RingGrid, RingLattice, VortexCore};
 use crate::error::{count, finite, invalid, positive, Result, UvlmError};
 use crate::flow::FlowField;
 use crate::induction::InductionParams;
@@ -321,23 +321,10 @@ impl Uvlm {
             let (cp, n) = (p.control_points[i], p.normals[i]);
             let edges = rings.at(cp, model, rc);
             for (k, aij) in row.iter_mut().enumerate() {
-                *aij = self.normal_sum(&edges, k / p.ns, k % p.ns, n);
+                *aij = edges.fold(k / p.ns, k % p.ns, 0.0, |s, v| s + dot(v, n));
             }
         });
         a
-    }
-
-    /// Normal velocity `n · v` of ring `(i, j)` of `edges`, summed edge by edge (own, then
-    /// image with symmetry).
-    fn normal_sum(&self, edges: &RingEdges, i: usize, j: usize, n: V3) -> f64 {
-        edges.ring(i, j).iter().fold(0.0, |s, [own, image]| {
-            let s = s + dot(*own, n);
-            if self.params.symmetry {
-                s + dot(*image, n)
-            } else {
-                s
-            }
-        })
     }
 
     fn factor(m: usize, a: &[f64]) -> PartialPivLu<f64> {
@@ -599,7 +586,7 @@ impl Uvlm {
             let (cp, nrm) = (self.panels.control_points[i], self.panels.normals[i]);
             let edges = rings.at(cp, model, rc);
             for j in 0..ns {
-                a[i * m + (nc - 1) * ns + j] += self.normal_sum(&edges, 0, j, nrm);
+                a[i * m + (nc - 1) * ns + j] += edges.fold(0, j, 0.0, |s, v| s + dot(v, nrm));
             }
         }
         let lu = Self::factor(m, &a);
