@@ -324,7 +324,7 @@ impl FrequencyUvlm {
         out.forces0 = f0;
         out.mid_v0 = v0;
         if out.gamma0.iter().any(|g| *g != 0.0) {
-            let mids = out.midpoints();
+            let (_, mids, _) = out.steady_geometry();
             out.mid_bound = Arc::new(
                 mids.par_iter()
                     .flat_map_iter(|&x| grid_v(x, &bound_rings, nc))
@@ -462,13 +462,6 @@ impl FrequencyUvlm {
         &self.forces0
     }
 
-    fn midpoints(&self) -> Vec<V3> {
-        self.load_segments
-            .iter()
-            .map(|s| lerp(self.all_nodes0[s.a], self.all_nodes0[s.b], 0.5))
-            .collect()
-    }
-
     /// The ring lattice's nodes (a quarter panel behind the panel lattice's, the trailing row a
     /// quarter panel behind the trailing edge) and the control points, from the panel lattice
     /// nodes: linear maps, so the same for positions (`P` = [`V3`]) and motions (`P` = [`C3`]).
@@ -518,10 +511,11 @@ impl FrequencyUvlm {
         )
     }
 
-    /// Load-segment midpoints and panel normals of the lattice with nodes `nodes`, and every
-    /// node of the steady vortex system (ring nodes, then the wake's).
-    fn steady_geometry(&self, nodes: &[V3]) -> (Vec<V3>, Vec<V3>, Vec<V3>) {
-        let (ring, cps) = self.ring_and_control_points(nodes, lerp, |a, b| scale(add(a, b), 0.5));
+    /// Control points and load-segment midpoints of the steady lattice, and every node of the
+    /// steady vortex system (ring nodes, then the wake's).
+    fn steady_geometry(&self) -> (Vec<V3>, Vec<V3>, Vec<V3>) {
+        let (ring, cps) =
+            self.ring_and_control_points(&self.nodes0, lerp, |a, b| scale(add(a, b), 0.5));
         let nr = ring.len();
         let mut all = ring;
         all.extend_from_slice(&self.all_nodes0[nr..]);
@@ -536,7 +530,7 @@ impl FrequencyUvlm {
     /// The steady panel forces (Kutta–Joukowski at fixed Γ₀) and the steady velocities
     /// (freestream + induced) at the load-segment midpoints.
     fn steady_terms(&self) -> (Vec<V3>, Vec<V3>) {
-        let (_, mids, all) = self.steady_geometry(&self.nodes0);
+        let (_, mids, all) = self.steady_geometry();
         let m = self.nc * self.ns;
         let mut force = vec![[0.0; 3]; m];
         let mut vmid = Vec::with_capacity(self.load_segments.len());
@@ -577,7 +571,7 @@ impl FrequencyUvlm {
             |a: C3, b: C3, s: f64| -> C3 { std::array::from_fn(|c| a[c] + (b[c] - a[c]) * s) };
         let cmid = |a: C3, b: C3| -> C3 { std::array::from_fn(|c| (a[c] + b[c]) * 0.5) };
         let csub = |a: C3, b: C3| -> C3 { std::array::from_fn(|c| a[c] - b[c]) };
-        let (cps, mids, all) = self.steady_geometry(&self.nodes0);
+        let (cps, mids, all) = self.steady_geometry();
         // Motions of the ring nodes (the wake's are held) and of the targets.
         let moved: Vec<(Vec<C3>, Vec<C3>)> = dxs
             .iter()
@@ -650,17 +644,22 @@ impl FrequencyUvlm {
                 (v, d)
             })
             .collect();
+        // Each panel's diagonals, unit normal and |d1 × d2|.
+        let panels: Vec<(V3, V3, V3, f64)> = (0..m)
+            .map(|t| {
+                let (d1, d2) = self.diagonals(&self.nodes0, t / ns, t % ns, sub);
+                let c = cross(d1, d2);
+                let cn = norm(c);
+                (d1, d2, scale(c, 1.0 / cn), cn)
+            })
+            .collect();
         (0..dxs.len())
             .map(|k| {
                 let dx = dxs[k];
                 let bc: Vec<c64> = (0..m)
                     .map(|t| {
-                        let (i, j) = (t / ns, t % ns);
-                        let (d1, d2) = self.diagonals(&self.nodes0, i, j, sub);
-                        let (e1, e2) = self.diagonals(dx, i, j, csub);
-                        let c = cross(d1, d2);
-                        let cn = norm(c);
-                        let n = scale(c, 1.0 / cn);
+                        let (d1, d2, n, cn) = panels[t];
+                        let (e1, e2) = self.diagonals(dx, t / ns, t % ns, csub);
                         // δc = δd1 × d2 + d1 × δd2, δn = (δc − n (n·δc)) / |c|.
                         let dc: C3 =
                             std::array::from_fn(|q| ccross_r(e1, d2)[q] - ccross_r(e2, d1)[q]);
