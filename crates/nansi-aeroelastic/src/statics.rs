@@ -90,8 +90,9 @@ impl StaticAeroSettings {
 
 /// Fixed-point iterations without a new lowest residual after which the equilibrium is given
 /// up ([`StaticAeroSettings::max_iterations`]). IQN-ILS and Aitken reach a new lowest residual
-/// every few iterations while they converge; on the HALE wing past its limit (24 m/s at 4°,
-/// the tip 24 m up) the residual settles at 1e-2 with no new lowest after the 26th iteration.
+/// every few iterations while they converge; on the HALE wing past its limit (24 m/s at 4° in
+/// level flight, the tip 24 m up) the residual settles at 1e-2 with no new lowest after the
+/// 26th iteration.
 pub const STALL_ITERATIONS: usize = 30;
 
 /// A static aeroelastic equilibrium.
