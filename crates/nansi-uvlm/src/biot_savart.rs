@@ -14,8 +14,8 @@
 //! vectorises the inner loop, dispatch at run time to AVX-512/AVX2 (`multiversion`) and run
 //! targets in parallel with rayon. Each target's sum runs in a fixed order and lanes are reduced
 //! in a fixed order, so results are identical whatever the thread count. The single-segment
-//! formula of both kernels is one inlined function (`pair_factor`); the tests check both
-//! kernels against the reference to 1e-12 relative.
+//! formula of both kernels, and of the tree code's near field, is one inlined function
+//! (`pair_factor`); the tests check the kernels against the reference to 1e-12 relative.
 
 use crate::error::{finite, positive, Result};
 use crate::vec3::{cross, dot, norm, V3};
@@ -411,13 +411,6 @@ impl SegmentSet {
         self.len += 1;
     }
 
-    /// Fills the last chunk with zero segments, which contribute exactly zero, so that the
-    /// next segment starts a new chunk; returns the number of chunks.
-    pub(crate) fn pad_chunk(&mut self) -> usize {
-        self.len = self.chunks.len() * LANES;
-        self.chunks.len()
-    }
-
     /// Segment `k` as (a, b, Γ).
     pub fn get(&self, k: usize) -> Option<([f64; 3], [f64; 3], f64)> {
         if k >= self.len {
@@ -454,7 +447,7 @@ impl SegmentSet {
 /// `h² = |r1 × r2|² / r0sq`, folded into the same division, which also makes the value finite
 /// on the segment. Branch-free (selects), so loops over it vectorise.
 #[inline(always)]
-fn pair_factor<const MODEL: u8>(
+pub(crate) fn pair_factor<const MODEL: u8>(
     r1: V3,
     r2: V3,
     n1: f64,
@@ -579,20 +572,6 @@ pub fn add_induced_velocities(
         .for_each(|(o, t)| add_block(&segments.chunks, model, rc2, t, o));
 }
 
-/// Serial form of [`add_induced_velocities`] over the chunks `chunks` of [`LANES`] segments of
-/// `segments`, for callers that parallelise themselves (the tree code's near field): same
-/// arithmetic and order, on the calling thread.
-pub(crate) fn add_induced_velocities_serial(
-    segments: &SegmentSet,
-    chunks: std::ops::Range<usize>,
-    model: CoreModel,
-    rc: f64,
-    targets: &[[f64; 3]],
-    out: &mut [[f64; 3]],
-) {
-    add_block(&segments.chunks[chunks], model, rc * rc, targets, out);
-}
-
 /// Allocating convenience: velocities \[m/s\] induced at `targets` \[m\] by `segments`.
 pub fn induced_velocities(
     segments: &SegmentSet,
@@ -711,6 +690,20 @@ impl RingGrid {
         }
     }
 
+    /// Whether `other` is this grid bit for bit (sizes, nodes, circulations).
+    pub(crate) fn same_bits(&self, other: &Self) -> bool {
+        let same = |a: &[f64], b: &[f64]| {
+            a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+        };
+        self.rows == other.rows
+            && self.cols == other.cols
+            && same(&self.x, &other.x)
+            && same(&self.y, &other.y)
+            && same(&self.z, &other.z)
+            && same(&self.g_span, &other.g_span)
+            && same(&self.g_chord, &other.g_chord)
+    }
+
     /// Number of nodes.
     pub fn node_count(&self) -> usize {
         self.x.len()
@@ -731,24 +724,26 @@ impl RingGrid {
     /// Calls `f(a, b, Γ)` for every unique edge `a → b` \[m\] with net circulation Γ
     /// \[m²/s\]: spanwise edges row by row, then chordwise edges.
     pub fn for_each_edge(&self, mut f: impl FnMut([f64; 3], [f64; 3], f64)) {
+        self.for_each_indexed_edge(|_, _, a, b, g| f(a, b, g));
+    }
+
+    /// [`RingGrid::for_each_edge`] with the node indices: `f(ka, kb, a, b, Γ)`, node `ka` at
+    /// `a`.
+    pub(crate) fn for_each_indexed_edge(
+        &self,
+        mut f: impl FnMut(usize, usize, [f64; 3], [f64; 3], f64),
+    ) {
         let c1 = self.cols + 1;
         let at = |k: usize| [self.x[k], self.y[k], self.z[k]];
+        let mut edge = |ka: usize, kb: usize, g: f64| f(ka, kb, at(ka), at(kb), g);
         for i in 0..=self.rows {
             for j in 0..self.cols {
-                f(
-                    at(i * c1 + j),
-                    at(i * c1 + j + 1),
-                    self.g_span[i * self.cols + j],
-                );
+                edge(i * c1 + j, i * c1 + j + 1, self.g_span[i * self.cols + j]);
             }
         }
         for i in 0..self.rows {
             for j in 0..c1 {
-                f(
-                    at(i * c1 + j),
-                    at((i + 1) * c1 + j),
-                    self.g_chord[i * c1 + j],
-                );
+                edge(i * c1 + j, (i + 1) * c1 + j, self.g_chord[i * c1 + j]);
             }
         }
     }

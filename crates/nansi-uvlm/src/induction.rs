@@ -19,8 +19,9 @@
 //! cluster of radius `s` (every segment inside the sphere) is accepted for a block of targets
 //! whose sphere of radius `s_t` lies at centre distance `D` when `s ≤ θ (D − s_t)`, so every
 //! target sees the cluster under the opening ratio `θ` or less; otherwise its children are
-//! opened, and leaves are summed directly with the vectorised kernel of [`crate::biot_savart`]
-//! and its core model. Vortex cores matter only in the near field, which is always direct. (The
+//! opened, and leaves are summed directly with the segment formula and core model of
+//! [`crate::biot_savart`], vectorised over the block's targets, each leaf's nodes shared by its
+//! edges as in the ring-lattice kernel. Vortex cores matter only in the near field, which is always direct. (The
 //! Mook cut-off of the direct kernel also drops a far segment whose line, not the segment
 //! itself, passes within the core radius of a target; the multipole keeps its small velocity.
 //! On long straight wakes this difference, not the truncation, can dominate the error against
@@ -30,8 +31,7 @@
 //! deterministic). Blocks of targets run in parallel on rayon, each with its own fixed traversal
 //! order, so results are identical for any thread count.
 
-use crate::biot_savart::{add_grid_velocities, add_induced_velocities_serial, CoreModel};
-use crate::biot_savart::{RingGrid, SegmentSet};
+use crate::biot_savart::{add_grid_velocities, pair_factor, CoreModel, RingGrid, LANES};
 use crate::error::{positive, Result};
 use crate::vec3::{dot, sub, V3};
 use multiversion::multiversion;
@@ -54,7 +54,8 @@ pub enum Induction {
     Direct,
     /// Barnes–Hut tree code with the relative tolerance of [`InductionParams::tolerance`].
     Tree,
-    /// Direct below [`InductionParams::auto_min_work`] segment-target pairs, tree above. Default.
+    /// Direct while the wake rows behind the first have fewer than
+    /// [`InductionParams::auto_min_segments`] segments, tree from there. Default.
     #[default]
     Auto,
 }
@@ -69,10 +70,12 @@ pub struct InductionParams {
     /// summation \[-\], > 0. Default 1e-7: with it the lift histories of the rigid free-wake
     /// tests (rect-ar8, a HALE-like half wing) move by less than 1e-7 relative.
     pub tolerance: f64,
-    /// Segment-target pairs from which [`Induction::Auto`] uses the tree code \[-\]. Default
-    /// 1e8: at the default tolerance the tree code runs 0.6x as fast as direct summation at
-    /// 2e6 pairs and 2.1x as fast at 2e8 (`benches/tree_induction.rs`, CPU time).
-    pub auto_min_work: f64,
+    /// Segments (images included) of the wake rows behind the first from which
+    /// [`Induction::Auto`] uses the tree code \[-\], >= 1. Default 8000. Those rows do not move
+    /// within a time step, so their tree is built once per step and serves the right-hand sides
+    /// and loads of every coupling sub-iteration and the free wake's advance
+    /// ([`crate::Uvlm`]); the crossover was measured on whole runs (`crates/nansi-uvlm/BENCHMARKS.md`).
+    pub auto_min_segments: usize,
 }
 
 impl Default for InductionParams {
@@ -80,7 +83,7 @@ impl Default for InductionParams {
         Self {
             method: Induction::Auto,
             tolerance: 1e-7,
-            auto_min_work: 1e8,
+            auto_min_segments: 8000,
         }
     }
 }
@@ -89,7 +92,7 @@ impl InductionParams {
     /// Checks every field.
     pub fn validate(&self) -> Result<()> {
         positive("wake.induction_tolerance", self.tolerance)?;
-        positive("wake.induction_auto_min_work", self.auto_min_work)?;
+        crate::error::count("wake.induction_auto_min_segments", self.auto_min_segments)?;
         Ok(())
     }
 
@@ -104,15 +107,16 @@ impl InductionParams {
         (self.tolerance / 0.1).powf(1.0 / 6.0).min(0.7)
     }
 
-    /// The evaluator for `segments` sources and `targets` targets.
-    pub fn evaluator(&self, segments: usize, targets: usize) -> Evaluator {
+    /// The evaluator for a step whose wake rows behind the first have `fixed_segments`
+    /// segments.
+    pub fn evaluator(&self, fixed_segments: usize) -> Evaluator {
         let tree = Evaluator::Tree {
             theta: self.opening_ratio(),
         };
         match self.method {
             Induction::Direct => Evaluator::Direct,
             Induction::Tree => tree,
-            Induction::Auto if segments as f64 * targets as f64 >= self.auto_min_work => tree,
+            Induction::Auto if fixed_segments >= self.auto_min_segments => tree,
             Induction::Auto => Evaluator::Direct,
         }
     }
@@ -152,12 +156,50 @@ impl Evaluator {
     }
 }
 
-/// Segment with its vortex-particle data.
+/// A source tree kept while the lattices it was built from stay bit for bit the same. Within a
+/// time step the wake rows behind the first do not move, so one tree of them serves every
+/// coupling sub-iteration and the wake's advance. A tree is a function of its lattices alone
+/// (deterministic build), so keeping it changes no result.
+#[derive(Debug, Default)]
+pub(crate) struct TreeCache {
+    grids: Vec<RingGrid>,
+    tree: Option<SourceTree>,
+}
+
+impl TreeCache {
+    /// [`Evaluator::Tree`]'s velocities from `grids`, with the tree of the last call when its
+    /// lattices were these.
+    pub(crate) fn add_velocities(
+        &mut self,
+        grids: Vec<RingGrid>,
+        theta: f64,
+        model: CoreModel,
+        rc: f64,
+        targets: &[V3],
+        out: &mut [V3],
+    ) {
+        let same = self.grids.len() == grids.len()
+            && self.grids.iter().zip(&grids).all(|(a, b)| a.same_bits(b));
+        if self.tree.is_none() || !same {
+            let refs: Vec<&RingGrid> = grids.iter().collect();
+            self.tree = Some(SourceTree::new(&refs));
+            self.grids = grids;
+        }
+        if let Some(tree) = &self.tree {
+            tree.add_velocities(theta, model, rc, targets, out);
+        }
+    }
+}
+
+/// Segment with its vortex-particle data and its end nodes' numbers (unique over the tree's
+/// lattices).
 #[derive(Debug, Clone, Copy)]
 struct Segment {
     a: V3,
     b: V3,
     g: f64,
+    ka: usize,
+    kb: usize,
 }
 
 impl Segment {
@@ -587,23 +629,76 @@ impl FarField {
 
 /// Node of the source tree: bounding sphere (centre of the far field, `radius`), far field,
 /// children (`None` for a leaf), its segments `segs` in the tree-ordered list and, for a
-/// leaf, their `chunks` in [`SourceTree::near`].
+/// leaf, its end nodes and edges in [`NearField`].
 #[derive(Debug, Default)]
 struct Node {
     radius: f64,
     far: FarField,
     children: Option<[usize; 2]>,
     segs: Range<usize>,
-    chunks: Range<usize>,
+    near_nodes: Range<usize>,
+    near_edges: Range<usize>,
 }
 
-/// k-d tree over the segments of ring lattices, nodes in pre-order. The leaves' segments are
-/// stored in one list in the same order, each leaf starting a new chunk of the kernel, so a
-/// run of neighbouring leaves is one contiguous stretch of memory for the near field.
+/// The leaves' segments for direct summation, leaf after leaf, as the lattice stores them: each
+/// leaf's distinct end nodes once, and its edges as pairs of those nodes. Neighbouring edges
+/// of a lattice share nodes, so a target's distance to each node (the square root) is computed
+/// once per leaf, not twice per segment, as in the ring-lattice kernel.
+#[derive(Debug, Default)]
+struct NearField {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    z: Vec<f64>,
+    /// End nodes of each edge, numbered within its leaf.
+    a: Vec<u32>,
+    b: Vec<u32>,
+    g: Vec<f64>,
+    /// Squared edge lengths.
+    l2: Vec<f64>,
+    /// Most end nodes of a leaf.
+    max_nodes: usize,
+}
+
+impl NearField {
+    /// Appends the leaf of `segs` (`local`: scratch over the segments' node numbers); returns
+    /// its node and edge ranges.
+    fn push_leaf(
+        &mut self,
+        segs: &[(usize, Segment)],
+        local: &mut [u32],
+    ) -> (Range<usize>, Range<usize>) {
+        let (n0, e0) = (self.x.len(), self.g.len());
+        let mut number = |k: usize, p: V3, near: &mut Self| -> u32 {
+            // `local[k]`: where node k was stored last; below `n0` it belongs to an earlier leaf.
+            let n = local[k] as usize;
+            if (n0..near.x.len()).contains(&n) {
+                return (n - n0) as u32;
+            }
+            local[k] = near.x.len() as u32;
+            near.x.push(p[0]);
+            near.y.push(p[1]);
+            near.z.push(p[2]);
+            (near.x.len() - 1 - n0) as u32
+        };
+        for (_, sg) in segs {
+            let ia = number(sg.ka, sg.a, self);
+            let ib = number(sg.kb, sg.b, self);
+            self.a.push(ia);
+            self.b.push(ib);
+            self.g.push(sg.g);
+            self.l2.push(dot(sub(sg.b, sg.a), sub(sg.b, sg.a)));
+        }
+        self.max_nodes = self.max_nodes.max(self.x.len() - n0);
+        (n0..self.x.len(), e0..self.g.len())
+    }
+}
+
+/// k-d tree over the segments of ring lattices, nodes in pre-order, with its leaves' segments
+/// for the near field.
 #[derive(Debug)]
 struct SourceTree {
     nodes: Vec<Node>,
-    near: SegmentSet,
+    near: NearField,
 }
 
 /// Lower and upper corners of the bounding box of `points`.
@@ -659,14 +754,17 @@ fn node_count(n: usize) -> usize {
 impl SourceTree {
     fn new(grids: &[&RingGrid]) -> Self {
         let mut segs: Vec<(usize, Segment)> = Vec::new();
+        let mut node_total = 0;
         for grid in grids {
-            grid.for_each_edge(|a, b, g| {
+            grid.for_each_indexed_edge(|ka, kb, a, b, g| {
                 if g != 0.0 {
-                    segs.push((segs.len(), Segment { a, b, g }));
+                    let (ka, kb) = (node_total + ka, node_total + kb);
+                    segs.push((segs.len(), Segment { a, b, g, ka, kb }));
                 }
             });
+            node_total += grid.node_count();
         }
-        let mut near = SegmentSet::new();
+        let mut near = NearField::default();
         if segs.is_empty() {
             return SourceTree {
                 nodes: Vec::new(),
@@ -677,12 +775,10 @@ impl SourceTree {
             .map(|_| Node::default())
             .collect();
         Self::build(&mut nodes, 0, 0, &mut segs);
+        let mut local = vec![u32::MAX; node_total];
         for node in nodes.iter_mut().filter(|n| n.children.is_none()) {
-            let start = near.pad_chunk();
-            for (_, s) in &segs[node.segs.clone()] {
-                near.push(s.a, s.b, s.g);
-            }
-            node.chunks = start..near.pad_chunk();
+            (node.near_nodes, node.near_edges) =
+                near.push_leaf(&segs[node.segs.clone()], &mut local);
         }
         SourceTree { nodes, near }
     }
@@ -748,11 +844,8 @@ impl SourceTree {
         let mut local = vec![[0.0; 3]; targets.len()];
         local
             .par_chunks_mut(TARGET_LEAF)
-            .zip(blocks.points.par_chunks(TARGET_LEAF))
             .zip(blocks.lanes.par_iter())
-            .for_each(|((o, pts), lanes)| {
-                add_block(self, theta, model, rc, lanes, pts, o);
-            });
+            .for_each(|(o, lanes)| add_block(self, theta, model, rc, lanes, o));
         for (v, &i) in local.iter().zip(&blocks.order) {
             out[i][0] += v[0];
             out[i][1] += v[1];
@@ -792,9 +885,8 @@ impl BlockLanes {
 }
 
 /// Adds the velocity at the targets `pts` of one block (as `lanes`) to `out`: accepted
-/// clusters by their far field, lane by lane so that the loop over targets vectorises, other
-/// leaves directly, each run of leaves adjacent in memory in one call of the kernel; a fixed
-/// traversal order.
+/// clusters by their far field, other leaves directly, both lane by lane over the block's
+/// targets so that the loops vectorise; a fixed traversal order.
 #[allow(clippy::needless_range_loop)] // the lane index over parallel arrays vectorises
 #[multiversion(targets(
     "x86_64+avx512f+avx512vl+avx512dq+avx2+fma+avx",
@@ -807,11 +899,11 @@ fn add_block(
     model: CoreModel,
     rc: f64,
     lanes: &BlockLanes,
-    pts: &[V3],
     out: &mut [V3],
 ) {
     let mut far = [[0.0; TARGET_LEAF]; 3];
-    let mut run = 0..0;
+    let mut near = [[0.0; TARGET_LEAF]; 3];
+    let mut scratch = LeafScratch::new(tree.near.max_nodes);
     let mut stack = vec![0usize];
     while let Some(k) = stack.pop() {
         let node = &tree.nodes[k];
@@ -832,29 +924,105 @@ fn add_block(
             stack.push(r);
             stack.push(l);
         } else {
-            if node.chunks.start != run.end {
-                if !run.is_empty() {
-                    add_induced_velocities_serial(&tree.near, run, model, rc, pts, out);
+            let rc2 = rc * rc;
+            match model {
+                CoreModel::MookCutoff => {
+                    leaf_velocity::<0>(tree, node, lanes, rc2, &mut scratch, &mut near)
                 }
-                run = node.chunks.start..node.chunks.start;
+                CoreModel::LambOseen => {
+                    leaf_velocity::<1>(tree, node, lanes, rc2, &mut scratch, &mut near)
+                }
+                CoreModel::Vatistas2 => {
+                    leaf_velocity::<2>(tree, node, lanes, rc2, &mut scratch, &mut near)
+                }
             }
-            run.end = node.chunks.end;
         }
     }
-    if !run.is_empty() {
-        add_induced_velocities_serial(&tree.near, run, model, rc, pts, out);
-    }
     for (i, o) in out.iter_mut().enumerate() {
-        o[0] += far[0][i];
-        o[1] += far[1][i];
-        o[2] += far[2][i];
+        for c in 0..3 {
+            o[c] += near[c][i] * FOUR_PI_INV + far[c][i];
+        }
     }
 }
 
-/// Targets sorted into spatially compact blocks of [`TARGET_LEAF`]: `points[k]` is
-/// `targets[order[k]]`, `lanes[b]` block `b`.
+/// Per-block scratch of the near field: `p − X` and `|p − X|` of a leaf's nodes for every
+/// target lane.
+struct LeafScratch {
+    rx: Vec<[f64; TARGET_LEAF]>,
+    ry: Vec<[f64; TARGET_LEAF]>,
+    rz: Vec<[f64; TARGET_LEAF]>,
+    n: Vec<[f64; TARGET_LEAF]>,
+}
+
+impl LeafScratch {
+    fn new(nodes: usize) -> Self {
+        let v = || vec![[0.0; TARGET_LEAF]; nodes];
+        Self {
+            rx: v(),
+            ry: v(),
+            rz: v(),
+            n: v(),
+        }
+    }
+}
+
+/// Adds to `acc` (without the factor 1/4π) the velocity that the segments of `leaf` induce at
+/// the block's targets: the distance to each node once, then [`pair_factor`] for every edge,
+/// [`LANES`] targets at a time.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)]
+fn leaf_velocity<const MODEL: u8>(
+    tree: &SourceTree,
+    leaf: &Node,
+    t: &BlockLanes,
+    rc2: f64,
+    s: &mut LeafScratch,
+    acc: &mut [[f64; TARGET_LEAF]; 3],
+) {
+    let f = &tree.near;
+    for (k, q) in leaf.near_nodes.clone().enumerate() {
+        let (x, y, z) = (f.x[q], f.y[q], f.z[q]);
+        for i in 0..TARGET_LEAF {
+            let (dx, dy, dz) = (t.x[i] - x, t.y[i] - y, t.z[i] - z);
+            s.rx[k][i] = dx;
+            s.ry[k][i] = dy;
+            s.rz[k][i] = dz;
+            s.n[k][i] = (dx * dx + dy * dy + dz * dz).sqrt();
+        }
+    }
+    let e = leaf.near_edges.clone();
+    let (ea, eb, eg, el2) = (&f.a[e.clone()], &f.b[e.clone()], &f.g[e.clone()], &f.l2[e]);
+    for c in (0..TARGET_LEAF).step_by(LANES) {
+        let mut sum = [[0.0; LANES]; 3];
+        for (((&a, &b), &g), &l2) in ea.iter().zip(eb).zip(eg).zip(el2) {
+            let (a, b) = (a as usize, b as usize);
+            for l in 0..LANES {
+                let i = c + l;
+                let (w, cr) = pair_factor::<MODEL>(
+                    [s.rx[a][i], s.ry[a][i], s.rz[a][i]],
+                    [s.rx[b][i], s.ry[b][i], s.rz[b][i]],
+                    s.n[a][i],
+                    s.n[b][i],
+                    l2,
+                    rc2,
+                );
+                let gw = g * w;
+                sum[0][l] += gw * cr[0];
+                sum[1][l] += gw * cr[1];
+                sum[2][l] += gw * cr[2];
+            }
+        }
+        for l in 0..LANES {
+            for d in 0..3 {
+                acc[d][c + l] += sum[d][l];
+            }
+        }
+    }
+}
+
+/// Targets sorted into spatially compact blocks of [`TARGET_LEAF`]: target `k` of the sorted
+/// order is `targets[order[k]]`, `lanes[b]` block `b`.
 struct TargetBlocks {
-    points: Vec<V3>,
     order: Vec<usize>,
     lanes: Vec<BlockLanes>,
 }
@@ -869,7 +1037,6 @@ impl TargetBlocks {
             .map(BlockLanes::new)
             .collect();
         Self {
-            points,
             order: items.iter().map(|(i, _)| *i).collect(),
             lanes,
         }

@@ -14,7 +14,7 @@
 use crate::biot_savart::{RingGrid, RingLattice, VortexCore};
 use crate::error::{count, finite, invalid, positive, Result, UvlmError};
 use crate::flow::FlowField;
-use crate::induction::InductionParams;
+use crate::induction::{Evaluator, InductionParams, TreeCache};
 use crate::lattice::{Lattice, PanelGeometry};
 use crate::loads::Loads;
 use crate::vec3::{add, cross, dot, lerp, norm, scale, sub, V3};
@@ -22,6 +22,7 @@ use crate::wake::{Wake, WakeModel};
 use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::Mat;
 use rayon::prelude::*;
+use std::ops::Range;
 
 fn finite_velocity(what: &str, k: usize, v: V3) -> Result<()> {
     match v.iter().find(|c| !c.is_finite()) {
@@ -127,8 +128,8 @@ pub struct Uvlm {
     /// Surface nodes of the factorisation in `lu`.
     lu_nodes: Vec<V3>,
     loads: Option<Loads>,
-    /// Vortex lattices inducing velocity (bound and/or wake, mirror image), rebuilt per use.
-    grids: Vec<RingGrid>,
+    /// Source tree of the wake rows behind the first (fixed within a step) for the tree code.
+    fixed_wake: TreeCache,
     aic_builds: usize,
     /// Equivalent-strip stall correction (paper §VI), applied to every solve.
     stall: Option<std::sync::Arc<crate::stall::StallModel>>,
@@ -178,7 +179,7 @@ impl Uvlm {
             lu: None,
             lu_nodes: Vec::new(),
             loads: None,
-            grids: Vec::new(),
+            fixed_wake: TreeCache::default(),
             aic_builds: 0,
             stall: None,
             last_dt: f64::INFINITY,
@@ -345,15 +346,17 @@ impl Uvlm {
         }
     }
 
-    /// Vortex lattice of the wake (`with_bound`: bound rings and wake as one lattice, merged at
-    /// the shared trailing row, so the shared edges carry their net circulation), and its
-    /// mirror image with symmetry, into `self.grids`.
-    fn collect_grids(&mut self, with_bound: bool) {
+    /// Vortex lattice of the wake rows `rows` (`with_bound`: rows from 0, the bound rings and
+    /// wake as one lattice, merged at the shared trailing row, so the shared edges carry their
+    /// net circulation), and its mirror image with symmetry.
+    fn grids(&self, with_bound: bool, rows: Range<usize>) -> Vec<RingGrid> {
         let (nc, ns, sym) = (self.panels.nc, self.panels.ns, self.params.symmetry);
         let (p, w, g) = (&self.panels, &self.wake, &self.gamma);
+        let r0 = rows.start;
         let grid = if with_bound {
+            debug_assert_eq!(r0, 0, "the bound rings join wake row 0");
             RingGrid::new(
-                nc + w.rows(),
+                nc + rows.len(),
                 ns,
                 |i, j| {
                     if i <= nc {
@@ -373,41 +376,51 @@ impl Uvlm {
             )
         } else {
             RingGrid::new(
-                w.rows(),
+                rows.len(),
                 ns,
-                |i, j| w.node(i, j),
-                |i, j| w.ring_gamma(i, j),
+                |i, j| w.node(r0 + i, j),
+                |i, j| w.ring_gamma(r0 + i, j),
                 sym,
             )
         };
-        self.grids.clear();
-        if sym {
-            self.grids.push(grid.mirrored());
+        match sym {
+            true => vec![grid.mirrored(), grid],
+            false => vec![grid],
         }
-        self.grids.push(grid);
     }
 
-    fn induced(&self, targets: &[V3]) -> Vec<V3> {
+    /// Velocity induced at `targets` by the wake (and the bound rings, `with_bound`). Direct:
+    /// one lattice. Tree: the bound rings and wake row 0, which move with the surface, in a tree
+    /// of their own; the rows behind, fixed within the step, in the tree kept in
+    /// `fixed_wake` (built once per step, not once per evaluation).
+    fn induced(&mut self, targets: &[V3], with_bound: bool) -> Vec<V3> {
         let mut v = vec![[0.0; 3]; targets.len()];
-        let grids: Vec<&RingGrid> = self.grids.iter().collect();
-        let segments = grids.iter().map(|g| g.segment_count()).sum();
-        self.params
-            .induction
-            .evaluator(segments, targets.len())
-            .add_velocities(
-                &grids,
-                self.params.core.model,
-                self.core_radius_m,
-                targets,
-                &mut v,
-            );
+        let (model, rc) = (self.params.core.model, self.core_radius_m);
+        let (rows, ns) = (self.wake.rows(), self.panels.ns);
+        let behind = rows.saturating_sub(1);
+        let fixed_segments = match behind {
+            0 => 0,
+            r => ((r + 1) * ns + r * (ns + 1)) * if self.params.symmetry { 2 } else { 1 },
+        };
+        let evaluator = self.params.induction.evaluator(fixed_segments);
+        let moving = if let Evaluator::Tree { .. } = evaluator {
+            0..rows.min(1)
+        } else {
+            0..rows
+        };
+        let near = self.grids(with_bound, moving);
+        evaluator.add_velocities(&near.iter().collect::<Vec<_>>(), model, rc, targets, &mut v);
+        if let (Evaluator::Tree { theta }, true) = (evaluator, behind > 0) {
+            let fixed = self.grids(false, 1..rows);
+            self.fixed_wake
+                .add_velocities(fixed, theta, model, rc, targets, &mut v);
+        }
         v
     }
 
     /// Right-hand side of Eq. 13 with the current wake.
     fn rhs(&mut self, t: f64, flow: &dyn FlowField) -> Result<Vec<f64>> {
-        self.collect_grids(false);
-        let vw = self.induced(&self.panels.control_points);
+        let vw = self.induced(&self.panels.control_points.clone(), false);
         let p = &self.panels;
         (0..p.control_points.len())
             .map(|i| {
@@ -527,8 +540,7 @@ impl Uvlm {
             finite_velocity("flow.velocity at wake node", k, *v)?;
         }
         if self.params.wake_model == WakeModel::Free {
-            self.collect_grids(true);
-            let vi = self.induced(&targets);
+            let vi = self.induced(&targets, true);
             for (v, w) in vel.iter_mut().zip(vi) {
                 *v = add(*v, w);
             }
@@ -603,11 +615,8 @@ impl Uvlm {
 
     /// Loads from the current circulations (see [`crate::loads`] for the method).
     fn compute_loads(&mut self, t: f64, flow: &dyn FlowField, dgdt: &[f64]) {
-        self.collect_grids(true);
         let (nc, ns) = (self.panels.nc, self.panels.ns);
         let rho = self.params.density_kg_m3;
-        let p = &self.panels;
-        let g = |i: usize, j: usize| self.gamma[i * ns + j];
         // Spanwise leading ring segments, then chordwise ring segments.
         let mut ends: Vec<(usize, usize, usize, usize)> =
             Vec::with_capacity(nc * ns + nc * (ns + 1));
@@ -623,9 +632,17 @@ impl Uvlm {
         }
         let mids: Vec<V3> = ends
             .iter()
-            .map(|&(i0, j0, i1, j1)| lerp(p.ring_node(i0, j0), p.ring_node(i1, j1), 0.5))
+            .map(|&(i0, j0, i1, j1)| {
+                lerp(
+                    self.panels.ring_node(i0, j0),
+                    self.panels.ring_node(i1, j1),
+                    0.5,
+                )
+            })
             .collect();
-        let vind = self.induced(&mids);
+        let vind = self.induced(&mids, true);
+        let p = &self.panels;
+        let g = |i: usize, j: usize| self.gamma[i * ns + j];
         let mut force = vec![[0.0; 3]; nc * ns];
         let mut point = Vec::with_capacity(nc * ns);
         for (k, &(i0, j0, i1, j1)) in ends.iter().enumerate() {

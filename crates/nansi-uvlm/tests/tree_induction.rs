@@ -120,7 +120,7 @@ fn tree_error(case: &Case, tolerance: f64) -> (f64, f64) {
     };
     let mut tree = vec![[0.0; 3]; case.targets.len()];
     params
-        .evaluator(1, 1)
+        .evaluator(1)
         .add_velocities(&[&case.grid], model, case.rc, &case.targets, &mut tree);
     let n2 = |v: [f64; 3]| v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
     let (mut e2, mut v2, mut emax) = (0.0, 0.0, 0.0f64);

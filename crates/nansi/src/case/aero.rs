@@ -175,7 +175,7 @@ pub struct WakeSpec {
     /// Core radius as a fraction of the shortest panel edge.
     #[serde(default = "core_fraction")]
     pub core_radius_panel_fraction: f64,
-    /// `"auto"` (default: the tree code from 1e8 segment-target pairs), `"direct"` (direct
+    /// `"auto"` (default: the tree code once the wake rows behind the first have 8000 segments), `"direct"` (direct
     /// summation) or `"tree"` (Barnes–Hut tree code) for the wake's induced velocities.
     #[serde(default)]
     pub induction: nansi_uvlm::Induction,
