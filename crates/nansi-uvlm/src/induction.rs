@@ -44,7 +44,7 @@ const FOUR_PI_INV: f64 = 1.0 / (4.0 * std::f64::consts::PI);
 /// Segments per source leaf.
 const SOURCE_LEAF: usize = 48;
 /// Targets per target block.
-const TARGET_LEAF: usize = 24;
+const TARGET_LEAF: usize = 32;
 
 /// How induced velocities are evaluated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
