@@ -80,6 +80,7 @@ PEAK_CL = ("peak CL (prescribed wake)", lambda j: j["CL_max"])
 FLUTTER = ("flutter speed [m/s]", lambda j: j["flutter_speed_m_s"])
 RMS_ROOT = ("RMS root bending (out of plane) over 20 s [N m]", lambda j: next(
     c["rms"] for c in j["turbulence"]["channels"] if c["name"] == "root_bending_oop_N_m"))
+RMS_ROOT_60 = ("RMS root bending (out of plane) over 60 s [N m]", RMS_ROOT[1])
 
 # (study, example, command, (headline label, headline(json)), [(variant label, edits)]); the
 # last variant is the reference (the finest).
@@ -124,21 +125,27 @@ STUDIES = [
         for a, b in ((16, 8), (32, 16), (64, 32))]),
     ("hale-flutter-chord", "hale-flutter", "flutter", FLUTTER,
      panels("chordwise_panels", 4, (4, 8), lambda n: f"{n} chordwise panels")),
+    # The mesh studies of hale-turbulence were made on a 100-row wake (the case keeps 400 now).
     ("hale-turbulence-span", "hale-turbulence", "run", RMS_ROOT, [
-        (f"{a} + {b} elements", [("elements = 16", f"elements = {a}"), ("elements = 8", f"elements = {b}"),
-                                  ("=t_end_s", "20.0")])
+        (f"{a} + {b} elements, 100 wake rows",
+         [("elements = 16", f"elements = {a}"), ("elements = 8", f"elements = {b}"),
+          ("=t_end_s", "20.0"), ("=max_rows", 100)])
         for a, b in ((16, 8), (32, 16), (64, 32))]),
     ("hale-turbulence-core", "hale-turbulence", "run", RMS_ROOT, [
-        (f"{a} + {b} elements, core 0.01", [("elements = 16", f"elements = {a}"), ("elements = 8", f"elements = {b}"),
-                                             ("=t_end_s", "20.0"), ("-core_radius_panel_fraction", None)])
+        (f"{a} + {b} elements, core 0.01, 100 wake rows",
+         [("elements = 16", f"elements = {a}"), ("elements = 8", f"elements = {b}"),
+          ("=t_end_s", "20.0"), ("-core_radius_panel_fraction", None), ("=max_rows", 100)])
         for a, b in ((16, 8), (32, 16))]),
     ("hale-turbulence-chord", "hale-turbulence", "run", RMS_ROOT,
-     [(f"{n} chordwise panels", [("chordwise_panels = 4", f"chordwise_panels = {n}"), ("=t_end_s", "20.0")])
+     [(f"{n} chordwise panels, 100 wake rows",
+       [("chordwise_panels = 4", f"chordwise_panels = {n}"), ("=t_end_s", "20.0"), ("=max_rows", 100)])
       for n in (4, 8)]),
     ("hale-wake", "hale", "run", PEAK_UZ,
      [(f"{n} wake rows", [("=max_rows", n)]) for n in (100, 200, 400, 800)]),
     ("hale-turbulence-wake", "hale-turbulence", "run", RMS_ROOT,
      [(f"{n} wake rows", [("=max_rows", n), ("=t_end_s", "20.0")]) for n in (100, 200, 400)]),
+    ("hale-turbulence-wake-60", "hale-turbulence", "run", RMS_ROOT_60,
+     [(f"{n} wake rows", [("=max_rows", n)]) for n in (400, 1200)]),
     ("hale-gust-wake", "hale-gust", "run", PEAK_UZ,
      [(f"{n} wake rows", [("=max_rows", n)]) for n in (100, 200, 400)]),
     ("goland-gust-wake", "goland-gust", "run", PEAK_UZ,
@@ -202,8 +209,10 @@ NOTES = """
   the example uses the prescribed wake.
 - `hale-turbulence` (the RMS of the root bending moment over the first 20 s of the 60 s run,
   same seed): 16 + 8, 32 + 16 and 64 + 32 elements within 0.8 % of each other, 8 chordwise
-  panels -0.3 %; the 100-row wake gives 1.2 % more than the whole wake (400 rows over 20 s;
-  200: +0.5 %, `hale-turbulence-wake`). The case's vortex core is 0.1 of the shortest panel edge: with the default
+  panels -0.3 % (these on a 100-row wake); the 100-row wake gives 1.2 % more than the whole
+  wake (400 rows over 20 s; 200: +0.5 %, `hale-turbulence-wake`), so the case keeps 400 rows:
+  over the whole 60 s they are within 0.09 % of the whole wake's 1200 rows
+  (`hale-turbulence-wake-60`). The case's vortex core is 0.1 of the shortest panel edge: with the default
   0.01 (`hale-turbulence-core`) the core is 1 % of the graded tip strip, the RMS is 2.8 % higher
   at 16 + 8 and still 1.5 % at 32 + 16, and the run at 64 + 32 fails at 3.8 s, the rolled-up tip
   wake acting almost singularly under the turbulence.
