@@ -718,7 +718,7 @@ fn turbulence_run_is_thread_independent_and_writes_its_statistics() {
     let text = nansi(&["example", "hale-turbulence"])
         .1
         .replace("t_end_s = 60.0", "t_end_s = 1.0")
-        .replace("max_rows = 100", "max_rows = 20");
+        .replace("max_rows = 400", "max_rows = 20");
     let case = dir.join("hale-turbulence.toml");
     std::fs::write(&case, text).unwrap();
     let mut histories = Vec::new();
