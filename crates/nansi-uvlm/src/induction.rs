@@ -1058,3 +1058,55 @@ impl TargetBlocks {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sheet(rows: usize, cols: usize, g0: f64) -> RingGrid {
+        RingGrid::new(
+            rows,
+            cols,
+            |i, j| {
+                [
+                    0.3 * i as f64,
+                    0.25 * j as f64,
+                    0.02 * ((i * j) as f64).sin(),
+                ]
+            },
+            |i, j| g0 + 0.1 * (i as f64) - 0.05 * (j as f64),
+            false,
+        )
+    }
+
+    fn fresh(grid: &RingGrid, targets: &[V3]) -> Vec<V3> {
+        let mut v = vec![[0.0; 3]; targets.len()];
+        SourceTree::new(&[grid]).add_velocities(0.3, CoreModel::MookCutoff, 1e-3, targets, &mut v);
+        v
+    }
+
+    /// The kept tree gives what a tree built anew gives, bit for bit, and is rebuilt when one
+    /// circulation of its lattice changes (a stale tree would keep the old value).
+    #[test]
+    fn kept_tree_equals_a_new_one_and_follows_its_lattice() {
+        let targets: Vec<V3> = (0..100)
+            .map(|k| [0.07 * k as f64, 1.1 + 0.01 * k as f64, 0.4])
+            .collect();
+        let mut cache = TreeCache::default();
+        for g0 in [1.0, 1.0, 1.5] {
+            let grid = sheet(30, 12, g0);
+            let want = fresh(&grid, &targets);
+            let mut got = vec![[0.0; 3]; targets.len()];
+            cache.add_velocities(
+                vec![grid],
+                0.3,
+                CoreModel::MookCutoff,
+                1e-3,
+                &targets,
+                &mut got,
+            );
+            let bits = |v: &[V3]| v.iter().flatten().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&got), bits(&want), "circulation offset {g0}");
+        }
+    }
+}
