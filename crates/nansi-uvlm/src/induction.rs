@@ -69,6 +69,11 @@ pub struct InductionParams {
     /// Requested relative RMS error of the tree code's induced velocities against direct
     /// summation \[-\], > 0. Default 1e-7: with it the lift histories of the rigid free-wake
     /// tests (rect-ar8, a HALE-like half wing) move by less than 1e-7 relative.
+    /// Met for vortex cores up to about a tenth of a panel. Larger cores damp far segments whose
+    /// infinite line passes near a target (the direct kernel's core acts on that distance),
+    /// which the multipoles cannot. On a rolled-up wake, with the Mook cut-off at a fifth of a
+    /// panel the error is 1.3x the tolerance at 1e-7; with any core at half a panel it is
+    /// 1.5-2.6x at 1e-5 and 6-9x at 1e-7 (`tests/tree_induction.rs`).
     pub tolerance: f64,
     /// Segments (images included) of the wake rows behind the first from which
     /// [`Induction::Auto`] uses the tree code \[-\], >= 1. Default 8000. Those rows do not move

@@ -108,9 +108,9 @@ fn rolled_up_case() -> Case {
     }
 }
 
-/// (relative RMS error, maximum error relative to the RMS velocity) of the tree code.
-fn tree_error(case: &Case, tolerance: f64) -> (f64, f64) {
-    let model = CoreModel::MookCutoff;
+/// (relative RMS error, maximum error relative to the RMS velocity) of the tree code with the
+/// core `model`.
+fn tree_error(case: &Case, tolerance: f64, model: CoreModel) -> (f64, f64) {
     let mut direct = vec![[0.0; 3]; case.targets.len()];
     add_grid_velocities(&[&case.grid], model, case.rc, &case.targets, &mut direct);
     let params = InductionParams {
@@ -140,7 +140,7 @@ fn tree_error(case: &Case, tolerance: f64) -> (f64, f64) {
 fn tree_code_meets_requested_tolerance() {
     for case in [random_case(), clustered_case(), rolled_up_case()] {
         for tol in [1e-3, 1e-5, 1e-7] {
-            let (rms, max) = tree_error(&case, tol);
+            let (rms, max) = tree_error(&case, tol, CoreModel::MookCutoff);
             println!(
                 "{:10} {} segments {} targets: tolerance {tol:.0e}: RMS error {rms:.2e}, max {max:.2e}",
                 case.name,
@@ -148,6 +148,47 @@ fn tree_code_meets_requested_tolerance() {
                 case.targets.len()
             );
             assert!(rms < tol, "{}: tolerance {tol}: RMS error {rms}", case.name);
+        }
+    }
+}
+
+/// The smooth cores too: the tree's near field evaluates them with the direct kernel's
+/// formula. On the rolled-up wake with a core of a tenth of a panel (10 times the default, so
+/// that the core changes the velocities: checked against the Mook cut-off) the tree meets its
+/// tolerance with either. (At half a panel it does not: the direct kernel's core acts on
+/// the distance from each segment's infinite line, which damps far segments lined up with a
+/// target, and the multipole cannot; see `InductionParams::tolerance`.)
+#[test]
+fn tree_code_meets_requested_tolerance_with_smooth_cores() {
+    let case = Case {
+        rc: 10.0 * rolled_up_case().rc,
+        ..rolled_up_case()
+    };
+    let direct = |model| {
+        let mut v = vec![[0.0; 3]; case.targets.len()];
+        add_grid_velocities(&[&case.grid], model, case.rc, &case.targets, &mut v);
+        v
+    };
+    let mook = direct(CoreModel::MookCutoff);
+    let scale = mook.iter().flatten().map(|x| x.abs()).fold(0.0, f64::max);
+    for model in [CoreModel::LambOseen, CoreModel::Vatistas2] {
+        let change = mook
+            .iter()
+            .zip(&direct(model))
+            .map(|(a, b)| (0..3).map(|k| (a[k] - b[k]).abs()).fold(0.0, f64::max))
+            .fold(0.0, f64::max)
+            / scale;
+        assert!(
+            change > 1e-3,
+            "{model:?}: the core changes the velocities by only {change:.1e}"
+        );
+        for tol in [1e-5, 1e-7] {
+            let (rms, max) = tree_error(&case, tol, model);
+            println!(
+                "{model:?} (core {:.3} m, velocities {change:.1e} from the cut-off's): tolerance {tol:.0e}: RMS error {rms:.2e}, max {max:.2e}",
+                case.rc
+            );
+            assert!(rms < tol, "{model:?}: tolerance {tol}: RMS error {rms}");
         }
     }
 }
