@@ -714,6 +714,12 @@ impl RingGrid {
         self.g_span.len() + self.g_chord.len()
     }
 
+    /// Number of unique edges of a grid of `rows x cols` rings: `rows + 1` rows of `cols`
+    /// spanwise edges and `rows` rows of `cols + 1` chordwise ones.
+    pub(crate) const fn edge_count(rows: usize, cols: usize) -> usize {
+        (rows + 1) * cols + rows * (cols + 1)
+    }
+
     /// The unique edges as a general segment list (for checks against the scalar reference).
     pub fn to_segments(&self) -> SegmentSet {
         let mut out = SegmentSet::new();

@@ -850,7 +850,11 @@ impl SourceTree {
         local
             .par_chunks_mut(TARGET_LEAF)
             .zip(blocks.lanes.par_iter())
-            .for_each(|(o, lanes)| add_block(self, theta, model, rc, lanes, o));
+            // One scratch per rayon task, not per block (it is about 100 kB).
+            .for_each_init(
+                || LeafScratch::new(self.near.max_nodes),
+                |scratch, (o, lanes)| add_block(self, theta, model, rc, lanes, scratch, o),
+            );
         for (v, &i) in local.iter().zip(&blocks.order) {
             out[i][0] += v[0];
             out[i][1] += v[1];
@@ -904,11 +908,12 @@ fn add_block(
     model: CoreModel,
     rc: f64,
     lanes: &BlockLanes,
+    scratch: &mut LeafScratch,
     out: &mut [V3],
 ) {
     let mut far = [[0.0; TARGET_LEAF]; 3];
     let mut near = [[0.0; TARGET_LEAF]; 3];
-    let mut scratch = LeafScratch::new(tree.near.max_nodes);
+    let rc2 = rc * rc;
     let mut stack = vec![0usize];
     while let Some(k) = stack.pop() {
         let node = &tree.nodes[k];
@@ -929,16 +934,15 @@ fn add_block(
             stack.push(r);
             stack.push(l);
         } else {
-            let rc2 = rc * rc;
             match model {
                 CoreModel::MookCutoff => {
-                    leaf_velocity::<0>(tree, node, lanes, rc2, &mut scratch, &mut near)
+                    leaf_velocity::<0>(tree, node, lanes, rc2, scratch, &mut near)
                 }
                 CoreModel::LambOseen => {
-                    leaf_velocity::<1>(tree, node, lanes, rc2, &mut scratch, &mut near)
+                    leaf_velocity::<1>(tree, node, lanes, rc2, scratch, &mut near)
                 }
                 CoreModel::Vatistas2 => {
-                    leaf_velocity::<2>(tree, node, lanes, rc2, &mut scratch, &mut near)
+                    leaf_velocity::<2>(tree, node, lanes, rc2, scratch, &mut near)
                 }
             }
         }
@@ -950,8 +954,8 @@ fn add_block(
     }
 }
 
-/// Per-block scratch of the near field: `p − X` and `|p − X|` of a leaf's nodes for every
-/// target lane.
+/// Scratch of the near field: `p − X` and `|p − X|` of a leaf's nodes for every target lane
+/// of a block (each leaf overwrites what it uses).
 struct LeafScratch {
     rx: Vec<[f64; TARGET_LEAF]>,
     ry: Vec<[f64; TARGET_LEAF]>,

@@ -396,24 +396,37 @@ impl Uvlm {
     fn induced(&mut self, targets: &[V3], with_bound: bool) -> Vec<V3> {
         let mut v = vec![[0.0; 3]; targets.len()];
         let (model, rc) = (self.params.core.model, self.core_radius_m);
-        let (rows, ns) = (self.wake.rows(), self.panels.ns);
+        let rows = self.wake.rows();
         let behind = rows.saturating_sub(1);
-        let fixed_segments = match behind {
-            0 => 0,
-            r => ((r + 1) * ns + r * (ns + 1)) * if self.params.symmetry { 2 } else { 1 },
-        };
+        let images = if self.params.symmetry { 2 } else { 1 };
+        let fixed_segments = RingGrid::edge_count(behind, self.panels.ns) * images;
         let evaluator = self.params.induction.evaluator(fixed_segments);
-        let moving = if let Evaluator::Tree { .. } = evaluator {
-            0..rows.min(1)
-        } else {
-            0..rows
-        };
-        let near = self.grids(with_bound, moving);
-        evaluator.add_velocities(&near.iter().collect::<Vec<_>>(), model, rc, targets, &mut v);
-        if let (Evaluator::Tree { theta }, true) = (evaluator, behind > 0) {
-            let fixed = self.grids(false, 1..rows);
-            self.fixed_wake
-                .add_velocities(fixed, theta, model, rc, targets, &mut v);
+        match evaluator {
+            Evaluator::Direct => {
+                let all = self.grids(with_bound, 0..rows);
+                evaluator.add_velocities(
+                    &all.iter().collect::<Vec<_>>(),
+                    model,
+                    rc,
+                    targets,
+                    &mut v,
+                );
+            }
+            Evaluator::Tree { theta } => {
+                let moving = self.grids(with_bound, 0..rows.min(1));
+                evaluator.add_velocities(
+                    &moving.iter().collect::<Vec<_>>(),
+                    model,
+                    rc,
+                    targets,
+                    &mut v,
+                );
+                if behind > 0 {
+                    let fixed = self.grids(false, 1..rows);
+                    self.fixed_wake
+                        .add_velocities(fixed, theta, model, rc, targets, &mut v);
+                }
+            }
         }
         v
     }
