@@ -1,8 +1,13 @@
 //! The sweep's eigenvalues against a stored reference computed by the straightforward
 //! implementation (one frequency-domain solve per secant iterate, each mode on its own): the
 //! optimisations of the sweep (shared set-up across modes, conjugate motions, accumulated wake
-//! rows, reused loads) must give the same eigenvalues to 1e-10 relative. `NANSI_BLESS=1`
-//! rewrites the reference from the code (only for a deliberate change of the numbers).
+//! rows, reused loads) must give the same eigenvalues to 1e-10 relative about the flat Goland
+//! wing. About the loaded states the bound is 1e-9: there the eigenvalues carry round-off
+//! amplified to a few 1e-10 (with the landed Biot–Savart kernel, a change of α by 1e-13 of
+//! itself moves the Goland wing's at 2° by up to 4.0e-10; the AVX-512 kernel, whose velocities
+//! differ from it by round-off, moves them by up to 6.3e-10; the flat wing's are the same to
+//! the bit with both kernels). `NANSI_BLESS=1` rewrites the reference from the code (only for
+//! a deliberate change of the numbers).
 
 mod common;
 use common::*;
@@ -107,7 +112,8 @@ fn sweep_eigenvalues_equal_the_stored_reference() {
         let e = diff / size;
         println!("{x}: {e:.1e}");
         worst = worst.max(e);
-        assert!(e <= 1e-10, "{x} against {y}: {e:e} relative");
+        let bound = if px[0] == "goland-16x8" { 1e-10 } else { 1e-9 };
+        assert!(e <= bound, "{x} against {y}: {e:e} relative");
     }
     println!("largest relative difference {worst:.2e}");
 }

@@ -16,11 +16,19 @@
 //! in a fixed order, so results are identical whatever the thread count. The single-segment
 //! formula of both kernels, and of the tree code's near field, is one inlined function
 //! (`pair_factor`); the tests check the kernels against the reference to 1e-12 relative.
+//!
+//! On a CPU with AVX-512F the ring-lattice kernel runs instead as explicit AVX-512 code
+//! (`avx512`, Mook and Vatistas cores), vectorised over targets with node distances from a
+//! refined reciprocal square root: about twice the rate, the same results to round-off (a
+//! different summation order), and still independent of the thread count.
 
 use crate::error::{finite, positive, Result};
 use crate::vec3::{cross, dot, norm, V3};
 use multiversion::multiversion;
 use rayon::prelude::*;
+
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod avx512;
 
 /// Number of segments processed together by the kernel (one AVX-512 register of f64).
 pub const LANES: usize = 8;
@@ -919,10 +927,128 @@ pub fn add_grid_velocities(
     targets: &[[f64; 3]],
     out: &mut [[f64; 3]],
 ) {
+    grid_velocities(grids, model, rc, targets, out, avx512_usable(model));
+}
+
+/// Whether [`add_grid_velocities`] runs the AVX-512 kernel for `model` on this CPU (not for
+/// Lamb–Oseen, whose `exp` has no vector instruction).
+pub(crate) fn avx512_usable(model: CoreModel) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    return model != CoreModel::LambOseen && avx512::available();
+    #[cfg(not(target_arch = "x86_64"))]
+    return false;
+}
+
+/// [`add_grid_velocities`] on the AVX-512 kernel (`wide`, which [`avx512_usable`] must allow)
+/// or on the portable one.
+fn grid_velocities(
+    grids: &[&RingGrid],
+    model: CoreModel,
+    rc: f64,
+    targets: &[[f64; 3]],
+    out: &mut [[f64; 3]],
+    wide: bool,
+) {
     let rc2 = rc * rc;
     let n = targets.len().min(out.len());
+    #[cfg(target_arch = "x86_64")]
+    if wide {
+        out[..n]
+            .par_chunks_mut(avx512::BLOCK)
+            .zip(targets[..n].par_chunks(avx512::BLOCK))
+            .for_each(|(o, t)| {
+                // SAFETY: `avx512_usable` found AVX-512F.
+                unsafe {
+                    if model == CoreModel::MookCutoff {
+                        avx512::add_grid_block::<0>(grids, rc2, t, o)
+                    } else {
+                        avx512::add_grid_block::<2>(grids, rc2, t, o)
+                    }
+                }
+            });
+        return;
+    }
+    debug_assert!(!wide);
     out[..n]
         .par_chunks_mut(TARGET_BLOCK)
         .zip(targets[..n].par_chunks(TARGET_BLOCK))
         .for_each(|(o, t)| add_grid_block(grids, model, rc2, t, o));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Both ring-lattice kernels against the scalar reference, at targets where the formula
+    /// is delicate: on nodes, on edges and their extensions, inside and just outside the core,
+    /// and a few chords away (farther, the textbook reference loses digits to cos θ1 − cos θ2); 37 targets, so that the AVX-512 kernel's last block is partly empty.
+    #[test]
+    fn both_ring_grid_kernels_equal_the_scalar_reference_at_delicate_targets() {
+        let (rows, cols) = (5, 4);
+        let node = |i: usize, j: usize| {
+            let (x, y) = (0.25 * i as f64, 0.5 * j as f64);
+            [x + 0.02 * y * y, y, 0.05 * (x * y).sin()]
+        };
+        let grid = RingGrid::new(
+            rows,
+            cols,
+            node,
+            |i, j| 1.0 + 0.3 * i as f64 - 0.2 * j as f64,
+            false,
+        );
+        let (a, b) = (node(2, 1), node(2, 2));
+        let along = |u: f64| {
+            [
+                a[0] + u * (b[0] - a[0]),
+                a[1] + u * (b[1] - a[1]),
+                a[2] + u * (b[2] - a[2]),
+            ]
+        };
+        let mut targets = vec![
+            node(0, 0),
+            node(3, 2),
+            node(5, 4),
+            along(0.5),
+            along(0.1),
+            along(1.7),
+            along(-0.4),
+        ];
+        let rc = 0.01;
+        for h in [0.5 * rc, 0.999 * rc, 1.001 * rc, 3.0 * rc, 0.3, 3.0] {
+            let m = along(0.37);
+            targets.push([m[0] + h, m[1], m[2]]);
+            targets.push([m[0], m[1], m[2] + h]);
+        }
+        let s = grid.to_segments();
+        for k in 0..37 - targets.len() {
+            targets.push([0.1 * k as f64, 0.07 * k as f64 - 0.3, 0.2 - 0.01 * k as f64]);
+        }
+        for model in [
+            CoreModel::MookCutoff,
+            CoreModel::Vatistas2,
+            CoreModel::LambOseen,
+        ] {
+            for wide in [false, avx512_usable(model)] {
+                let mut v = vec![[0.0; 3]; targets.len()];
+                grid_velocities(&[&grid], model, rc, &targets, &mut v, wide);
+                let mut worst: f64 = 0.0;
+                for (p, vk) in targets.iter().zip(&v) {
+                    let (mut r, mut scale) = ([0.0; 3], 0.0);
+                    for k in 0..s.len() {
+                        let (a, b, g) = s.get(k).unwrap();
+                        let e = segment_velocity(*p, a, b, g, model, rc);
+                        (0..3).for_each(|c| r[c] += e[c]);
+                        scale += norm(e);
+                    }
+                    let err = (0..3).map(|c| (vk[c] - r[c]).abs()).fold(0.0, f64::max);
+                    worst = worst.max(err / scale);
+                    assert!(
+                        err <= 1e-12 * scale,
+                        "{model:?}, wide {wide}, target {p:?}: {vk:?} against {r:?}"
+                    );
+                }
+                println!("{model:?}, AVX-512 {wide}: worst difference {worst:.1e} of the summed magnitudes");
+            }
+        }
+    }
 }

@@ -849,6 +849,20 @@ impl SourceTree {
         targets: &[V3],
         out: &mut [V3],
     ) {
+        let wide = crate::biot_savart::avx512_usable(model);
+        self.add_velocities_on(theta, (model, wide), rc, targets, out);
+    }
+
+    /// [`Self::add_velocities`] with the near field on the AVX-512 kernel (`wide`, which
+    /// [`crate::biot_savart::avx512_usable`] must allow) or on the portable one.
+    fn add_velocities_on(
+        &self,
+        theta: f64,
+        (model, wide): (CoreModel, bool),
+        rc: f64,
+        targets: &[V3],
+        out: &mut [V3],
+    ) {
         if self.nodes.is_empty() || targets.is_empty() {
             return;
         }
@@ -860,7 +874,7 @@ impl SourceTree {
             // One scratch per rayon task, not per block (it is about 100 kB).
             .for_each_init(
                 || BlockScratch::new(self.near.max_nodes),
-                |scratch, (o, lanes)| add_block(self, theta, model, rc, lanes, scratch, o),
+                |scratch, (o, lanes)| add_block(self, theta, (model, wide), rc, lanes, scratch, o),
             );
         for (v, &i) in local.iter().zip(&blocks.order) {
             out[i][0] += v[0];
@@ -912,7 +926,7 @@ impl BlockLanes {
 fn add_block(
     tree: &SourceTree,
     theta: f64,
-    model: CoreModel,
+    (model, wide): (CoreModel, bool),
     rc: f64,
     lanes: &BlockLanes,
     scratch: &mut BlockScratch,
@@ -942,6 +956,8 @@ fn add_block(
             // Right pushed first so the left child is visited first: a fixed order.
             stack.push(r);
             stack.push(l);
+        } else if wide {
+            wide_leaf(tree, node, lanes, (model, rc2), scratch, &mut near);
         } else {
             match model {
                 CoreModel::MookCutoff => {
@@ -962,6 +978,50 @@ fn add_block(
             o[c] += near[c][i] * FOUR_PI_INV + far[c][i];
         }
     }
+}
+
+/// [`leaf_velocity`] on the AVX-512 kernel (`model` Mook or Vatistas, and
+/// [`crate::biot_savart::avx512_usable`] must have allowed it).
+#[cfg(target_arch = "x86_64")]
+fn wide_leaf(
+    tree: &SourceTree,
+    leaf: &Node,
+    t: &BlockLanes,
+    (model, rc2): (CoreModel, f64),
+    s: &mut BlockScratch,
+    acc: &mut [[f64; TARGET_LEAF]; 3],
+) {
+    use crate::biot_savart::avx512;
+    const { assert!(TARGET_LEAF == avx512::LEAF_TARGETS) };
+    let (f, n, e) = (&tree.near, leaf.near_nodes.clone(), leaf.near_edges.clone());
+    let edges = avx512::Leaf {
+        nodes: [&f.x[n.clone()], &f.y[n.clone()], &f.z[n]],
+        a: &f.a[e.clone()],
+        b: &f.b[e.clone()],
+        g: &f.g[e.clone()],
+        l2: &f.l2[e],
+    };
+    let scratch = [&mut s.rx[..], &mut s.ry[..], &mut s.rz[..], &mut s.n[..]];
+    // SAFETY: `avx512_usable` found AVX-512F.
+    unsafe {
+        if model == CoreModel::MookCutoff {
+            avx512::add_leaf::<0>([&t.x, &t.y, &t.z], &edges, rc2, scratch, acc)
+        } else {
+            avx512::add_leaf::<2>([&t.x, &t.y, &t.z], &edges, rc2, scratch, acc)
+        }
+    }
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+fn wide_leaf(
+    _: &SourceTree,
+    _: &Node,
+    _: &BlockLanes,
+    _: (CoreModel, f64),
+    _: &mut BlockScratch,
+    _: &mut [[f64; TARGET_LEAF]; 3],
+) {
+    unreachable!("avx512_usable is false off x86_64")
 }
 
 /// Scratch of one block's evaluation: the traversal stack, and for the near field `p − X` and
@@ -1104,6 +1164,46 @@ mod tests {
         let mut v = vec![[0.0; 3]; targets.len()];
         SourceTree::new(&[grid]).add_velocities(0.3, CoreModel::MookCutoff, 1e-3, targets, &mut v);
         v
+    }
+
+    /// With no cluster accepted (θ = 0) the tree is its near field alone: on either kernel
+    /// it equals the scalar reference summed over the lattice's edges to 1e-12 of the summed
+    /// magnitudes, for the cores the AVX-512 kernel takes, with targets on nodes, on an edge
+    /// and just outside the core.
+    #[test]
+    fn near_field_equals_the_scalar_reference_on_both_kernels() {
+        let grid = sheet(9, 7, 1.0);
+        let mut targets: Vec<V3> = (0..45)
+            .map(|k| [0.061 * k as f64, 0.04 * k as f64, 0.3 - 0.013 * k as f64])
+            .collect();
+        let (a, b) = (
+            [0.3, 0.25, 0.02 * 1f64.sin()],
+            [0.3, 0.5, 0.02 * 2f64.sin()],
+        );
+        targets.extend([a, [a[0], 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2])]]);
+        targets.push([a[0] + 1.001e-3, 0.4, a[2]]);
+        let tree = SourceTree::new(&[&grid]);
+        let segments = grid.to_segments();
+        for model in [CoreModel::MookCutoff, CoreModel::Vatistas2] {
+            for wide in [false, crate::biot_savart::avx512_usable(model)] {
+                let mut v = vec![[0.0; 3]; targets.len()];
+                tree.add_velocities_on(0.0, (model, wide), 1e-3, &targets, &mut v);
+                for (p, vk) in targets.iter().zip(&v) {
+                    let (mut r, mut scale) = ([0.0; 3], 0.0);
+                    for k in 0..segments.len() {
+                        let (a, b, g) = segments.get(k).unwrap();
+                        let e = crate::biot_savart::segment_velocity(*p, a, b, g, model, 1e-3);
+                        (0..3).for_each(|c| r[c] += e[c]);
+                        scale += dot(e, e).sqrt();
+                    }
+                    let err = (0..3).map(|c| (vk[c] - r[c]).abs()).fold(0.0, f64::max);
+                    assert!(
+                        err <= 1e-12 * scale,
+                        "{model:?} wide {wide} at {p:?}: {vk:?}, {r:?}"
+                    );
+                }
+            }
+        }
     }
 
     /// The kept tree gives what a tree built anew gives, bit for bit, and is rebuilt when the
