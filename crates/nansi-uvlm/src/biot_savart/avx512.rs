@@ -4,8 +4,14 @@
 //! It walks each lattice's nodes row by row and keeps the current and the previous row's
 //! distances in registers and in a row buffer of `cols + 1` entries (L1-resident). Each
 //! edge's data is then a broadcast scalar, and no lanes are reduced. The portable kernel
-//! instead reloads every node distance from scratch memory for each of its edges. That
-//! reloading, not the arithmetic, held it at about half its bounds (see BENCHMARKS.md).
+//! instead vectorises over edges and keeps one target's distances to all nodes in scratch
+//! memory, which it reads back twice per node (and which leaves the L2 cache for lattices
+//! of more than about 60 000 nodes). With exact square roots this layout alone ran 1.7 times
+//! the portable kernel's rate on the bench lattice; the refined reciprocal square root below
+//! added about 15 % (crates/nansi-uvlm/BENCHMARKS.md).
+//!
+//! [`add_leaf`] is the tree code's near field on the same edge formula: a leaf's nodes are
+//! not a structured lattice, so their distances go to a scratch array first.
 //!
 //! The node distance `|r|` comes from `vrsqrt14pd` (relative error below 2⁻¹⁴) refined by two
 //! Newton steps `u ← u (3/2 − s u²/2)`. The first leaves about 4e-9, the second a few units in
