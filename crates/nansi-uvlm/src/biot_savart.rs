@@ -17,10 +17,11 @@
 //! formula of both kernels, and of the tree code's near field, is one inlined function
 //! (`pair_factor`); the tests check the kernels against the reference to 1e-12 relative.
 //!
-//! On a CPU with AVX-512F the ring-lattice kernel runs instead as explicit AVX-512 code
-//! (`avx512`, Mook and Vatistas cores), vectorised over targets with node distances from a
-//! refined reciprocal square root: about twice the rate, the same results to round-off (a
-//! different summation order), and still independent of the thread count.
+//! On a CPU with AVX-512F the ring-lattice kernel and the tree code's near field run instead
+//! as explicit AVX-512 code (`avx512`, Mook and Vatistas cores; its own copy of the edge
+//! formula, written with masks), vectorised over targets with node distances from a refined
+//! reciprocal square root: about twice the rate, the same results to round-off (another
+//! summation order), and still independent of the thread count.
 
 use crate::error::{finite, positive, Result};
 use crate::vec3::{cross, dot, norm, V3};
@@ -951,8 +952,9 @@ fn grid_velocities(
 ) {
     let rc2 = rc * rc;
     let n = targets.len().min(out.len());
+    debug_assert!(!wide || avx512_usable(model));
     #[cfg(target_arch = "x86_64")]
-    if wide {
+    if wide && model != CoreModel::LambOseen {
         out[..n]
             .par_chunks_mut(avx512::BLOCK)
             .zip(targets[..n].par_chunks(avx512::BLOCK))
@@ -968,7 +970,6 @@ fn grid_velocities(
             });
         return;
     }
-    debug_assert!(!wide);
     out[..n]
         .par_chunks_mut(TARGET_BLOCK)
         .zip(targets[..n].par_chunks(TARGET_BLOCK))
@@ -981,11 +982,14 @@ mod tests {
 
     /// Both ring-lattice kernels against the scalar reference, at targets where the formula
     /// is delicate: on nodes, on edges and their extensions, inside and just outside the core,
-    /// and a few chords away (farther, the textbook reference loses digits to cos θ1 − cos θ2); 37 targets, so that the AVX-512 kernel's last block is partly empty.
+    /// and a few chords away (farther, the textbook reference loses digits to cos θ1 − cos θ2).
+    /// The lattice's first edge is collapsed to a point (a degenerate tip), and there are 37
+    /// targets, so that the AVX-512 kernel's last block is partly empty. A NaN target gives NaN.
     #[test]
     fn both_ring_grid_kernels_equal_the_scalar_reference_at_delicate_targets() {
         let (rows, cols) = (5, 4);
         let node = |i: usize, j: usize| {
+            let j = if i == 0 && j == 0 { 1 } else { j };
             let (x, y) = (0.25 * i as f64, 0.5 * j as f64);
             [x + 0.02 * y * y, y, 0.05 * (x * y).sin()]
         };
@@ -1048,6 +1052,12 @@ mod tests {
                     );
                 }
                 println!("{model:?}, AVX-512 {wide}: worst difference {worst:.1e} of the summed magnitudes");
+                let mut v = [[0.0; 3]];
+                grid_velocities(&[&grid], model, rc, &[[f64::NAN, 0.3, 0.1]], &mut v, wide);
+                assert!(
+                    v[0].iter().all(|x| x.is_nan()),
+                    "{model:?}, wide {wide}: {v:?}"
+                );
             }
         }
     }

@@ -993,6 +993,11 @@ fn wide_leaf(
 ) {
     use crate::biot_savart::avx512;
     const { assert!(TARGET_LEAF == avx512::LEAF_TARGETS) };
+    if model == CoreModel::LambOseen {
+        // `avx512_usable` refuses it (no vector `exp`); kept here so no call can run it as
+        // another core.
+        return leaf_velocity::<1>(tree, leaf, t, rc2, s, acc);
+    }
     let (f, n, e) = (&tree.near, leaf.near_nodes.clone(), leaf.near_edges.clone());
     let edges = avx512::Leaf {
         nodes: [&f.x[n.clone()], &f.y[n.clone()], &f.z[n]],

@@ -6,7 +6,7 @@
 //! edge's data is then a broadcast scalar, and no lanes are reduced. The portable kernel
 //! instead vectorises over edges and keeps one target's distances to all nodes in scratch
 //! memory, which it reads back twice per node (and which leaves the L2 cache for lattices
-//! of more than about 60 000 nodes). With exact square roots this layout alone ran 1.7 times
+//! of more than about 60 000 nodes). With exact square roots this layout alone ran 1.5–1.7 times
 //! the portable kernel's rate on the bench lattice; the refined reciprocal square root below
 //! added about 15 % (crates/nansi-uvlm/BENCHMARKS.md).
 //!
@@ -70,8 +70,8 @@ fn reach_one(t: &[__m512d; 3], p: &[__m512d; 3]) -> Reach {
     let s = _mm512_fmadd_pd(rx, rx, _mm512_fmadd_pd(ry, ry, _mm512_mul_pd(rz, rz)));
     let u = inverse_sqrt(s);
     // s = 0 (the target on the node): rsqrt is infinite and the steps give NaN; the distance
-    // is exactly zero.
-    let positive = _mm512_cmp_pd_mask::<_CMP_GT_OQ>(s, _mm512_setzero_pd());
+    // is exactly zero. A NaN s stays NaN.
+    let positive = _mm512_cmp_pd_mask::<_CMP_NEQ_UQ>(s, _mm512_setzero_pd());
     Reach {
         x: rx,
         y: ry,
@@ -107,8 +107,13 @@ fn edge<const MODEL: u8>(a: &Reach, b: &Reach, g: f64, l2: f64, rc2: f64, acc: &
     let abreast = _mm512_cmp_pd_mask::<_CMP_LT_OQ>(d12, _mm512_setzero_pd());
     let ahead = _mm512_add_pd(n12, d12);
     let (num, den, outside) = if MODEL == 0 {
-        // Mook cut-off: zero within rc of the segment's line.
-        let outside = _mm512_cmp_pd_mask::<_CMP_GT_OQ>(cross2, _mm512_set1_pd(rc2 * l2));
+        // Mook cut-off: zero within rc of the segment's line (NaN stays NaN: not <=) and for a
+        // degenerate edge, whose fused cross product leaves a rounding residue, not zero.
+        let outside = if l2 == 0.0 {
+            0
+        } else {
+            _mm512_cmp_pd_mask::<_CMP_NLE_UQ>(cross2, _mm512_set1_pd(rc2 * l2))
+        };
         let num = _mm512_mask_mul_pd(sum, abreast, sum, _mm512_sub_pd(n12, d12));
         let den = _mm512_mul_pd(n12, _mm512_mask_blend_pd(abreast, ahead, cross2));
         (num, den, outside)
