@@ -935,7 +935,7 @@ pub fn add_grid_velocities(
 /// Lamb–Oseen, whose `exp` has no vector instruction).
 pub(crate) fn avx512_usable(model: CoreModel) -> bool {
     #[cfg(target_arch = "x86_64")]
-    return model != CoreModel::LambOseen && avx512::available();
+    return avx512::grid_block(model).is_some() && avx512::available();
     #[cfg(not(target_arch = "x86_64"))]
     return false;
 }
@@ -954,20 +954,12 @@ fn grid_velocities(
     let n = targets.len().min(out.len());
     debug_assert!(!wide || avx512_usable(model));
     #[cfg(target_arch = "x86_64")]
-    if wide && model != CoreModel::LambOseen {
+    if let Some(block) = wide.then(|| avx512::grid_block(model)).flatten() {
         out[..n]
             .par_chunks_mut(avx512::BLOCK)
             .zip(targets[..n].par_chunks(avx512::BLOCK))
-            .for_each(|(o, t)| {
-                // SAFETY: `avx512_usable` found AVX-512F.
-                unsafe {
-                    if model == CoreModel::MookCutoff {
-                        avx512::add_grid_block::<0>(grids, rc2, t, o)
-                    } else {
-                        avx512::add_grid_block::<2>(grids, rc2, t, o)
-                    }
-                }
-            });
+            // SAFETY: `avx512_usable` found AVX-512F.
+            .for_each(|(o, t)| unsafe { block(grids, rc2, t, o) });
         return;
     }
     out[..n]
@@ -1032,7 +1024,10 @@ mod tests {
             CoreModel::Vatistas2,
             CoreModel::LambOseen,
         ] {
-            for wide in [false, avx512_usable(model)] {
+            for wide in [false, true]
+                .into_iter()
+                .take(1 + avx512_usable(model) as usize)
+            {
                 let mut v = vec![[0.0; 3]; targets.len()];
                 grid_velocities(&[&grid], model, rc, &targets, &mut v, wide);
                 let mut worst: f64 = 0.0;

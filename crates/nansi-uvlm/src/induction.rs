@@ -956,9 +956,7 @@ fn add_block(
             // Right pushed first so the left child is visited first: a fixed order.
             stack.push(r);
             stack.push(l);
-        } else if wide {
-            wide_leaf(tree, node, lanes, (model, rc2), scratch, &mut near);
-        } else {
+        } else if !(wide && wide_leaf(tree, node, lanes, (model, rc2), scratch, &mut near)) {
             match model {
                 CoreModel::MookCutoff => {
                     leaf_velocity::<0>(tree, node, lanes, rc2, scratch, &mut near)
@@ -980,8 +978,8 @@ fn add_block(
     }
 }
 
-/// [`leaf_velocity`] on the AVX-512 kernel (`model` Mook or Vatistas, and
-/// [`crate::biot_savart::avx512_usable`] must have allowed it).
+/// [`leaf_velocity`] on the AVX-512 kernel, if `model` has one (`wide`, which
+/// [`crate::biot_savart::avx512_usable`] must have allowed); false where it has not run.
 #[cfg(target_arch = "x86_64")]
 fn wide_leaf(
     tree: &SourceTree,
@@ -990,14 +988,12 @@ fn wide_leaf(
     (model, rc2): (CoreModel, f64),
     s: &mut BlockScratch,
     acc: &mut [[f64; TARGET_LEAF]; 3],
-) {
+) -> bool {
     use crate::biot_savart::avx512;
     const { assert!(TARGET_LEAF == avx512::LEAF_TARGETS) };
-    if model == CoreModel::LambOseen {
-        // `avx512_usable` refuses it (no vector `exp`); kept here so no call can run it as
-        // another core.
-        return leaf_velocity::<1>(tree, leaf, t, rc2, s, acc);
-    }
+    let Some(kernel) = avx512::leaf(model) else {
+        return false;
+    };
     let (f, n, e) = (&tree.near, leaf.near_nodes.clone(), leaf.near_edges.clone());
     let edges = avx512::Leaf {
         nodes: [&f.x[n.clone()], &f.y[n.clone()], &f.z[n]],
@@ -1008,13 +1004,8 @@ fn wide_leaf(
     };
     let scratch = [&mut s.rx[..], &mut s.ry[..], &mut s.rz[..], &mut s.n[..]];
     // SAFETY: `avx512_usable` found AVX-512F.
-    unsafe {
-        if model == CoreModel::MookCutoff {
-            avx512::add_leaf::<0>([&t.x, &t.y, &t.z], &edges, rc2, scratch, acc)
-        } else {
-            avx512::add_leaf::<2>([&t.x, &t.y, &t.z], &edges, rc2, scratch, acc)
-        }
-    }
+    unsafe { kernel([&t.x, &t.y, &t.z], &edges, rc2, scratch, acc) };
+    true
 }
 
 #[cfg(not(target_arch = "x86_64"))]
@@ -1025,8 +1016,8 @@ fn wide_leaf(
     _: (CoreModel, f64),
     _: &mut BlockScratch,
     _: &mut [[f64; TARGET_LEAF]; 3],
-) {
-    unreachable!("avx512_usable is false off x86_64")
+) -> bool {
+    false
 }
 
 /// Scratch of one block's evaluation: the traversal stack, and for the near field `p − X` and

@@ -24,7 +24,7 @@
 //! not depend on the block it shares or on the thread count. It does differ from the portable
 //! kernel's by round-off (a different order, and the refined square root).
 
-use super::RingGrid;
+use super::{CoreModel, RingGrid};
 use std::arch::x86_64::*;
 
 /// Targets per call: two registers of eight.
@@ -243,8 +243,7 @@ pub(super) fn add_grid_block<const MODEL: u8>(
     let mut t = [[_mm512_setzero_pd(); 3]; H];
     for (th, lh) in t.iter_mut().zip(&lanes) {
         for (td, ld) in th.iter_mut().zip(lh) {
-            // SAFETY: `ld` holds the eight lanes the load reads.
-            *td = unsafe { _mm512_loadu_pd(ld.as_ptr()) };
+            *td = load(ld);
         }
     }
     let mut acc = [[_mm512_setzero_pd(); 3]; H];
@@ -255,8 +254,7 @@ pub(super) fn add_grid_block<const MODEL: u8>(
     let mut sums = [[[0.0; 8]; 3]; H];
     for (s, a) in sums.iter_mut().zip(&acc) {
         for (sd, ad) in s.iter_mut().zip(a) {
-            // SAFETY: `sd` holds the eight lanes the store writes.
-            unsafe { _mm512_storeu_pd(sd.as_mut_ptr(), *ad) };
+            store(sd, *ad);
         }
     }
     for (k, o) in out[..n].iter_mut().enumerate() {
@@ -265,6 +263,30 @@ pub(super) fn add_grid_block<const MODEL: u8>(
         }
     }
 }
+
+/// [`add_grid_block`] for `model`, if it has an AVX-512 version (not Lamb–Oseen).
+pub(super) fn grid_block(model: CoreModel) -> Option<GridBlock> {
+    match model {
+        CoreModel::MookCutoff => Some(add_grid_block::<0>),
+        CoreModel::Vatistas2 => Some(add_grid_block::<2>),
+        CoreModel::LambOseen => None,
+    }
+}
+
+/// [`add_leaf`] for `model`, if it has an AVX-512 version (not Lamb–Oseen).
+pub(crate) fn leaf(model: CoreModel) -> Option<LeafKernel> {
+    match model {
+        CoreModel::MookCutoff => Some(add_leaf::<0>),
+        CoreModel::Vatistas2 => Some(add_leaf::<2>),
+        CoreModel::LambOseen => None,
+    }
+}
+
+/// Signature of [`add_grid_block`]; unsafe to call where [`available`] is false.
+pub(super) type GridBlock = unsafe fn(&[&RingGrid], f64, &[[f64; 3]], &mut [[f64; 3]]);
+
+/// Signature of [`add_leaf`]; unsafe to call where [`available`] is false.
+pub(crate) type LeafKernel = unsafe fn([&Lanes; 3], &Leaf, f64, [&mut [Lanes]; 4], &mut [Lanes; 3]);
 
 /// Targets of a tree code's target block ([`add_leaf`]).
 pub(crate) const LEAF_TARGETS: usize = 32;
@@ -321,18 +343,19 @@ pub(crate) fn add_leaf<const MODEL: u8>(
     acc: &mut [Lanes; 3],
 ) {
     let [sx, sy, sz, sn] = s;
+    let mut tv = [[_mm512_setzero_pd(); 3]; LEAF_TARGETS / 8];
+    for (h, th) in tv.iter_mut().enumerate() {
+        *th = [
+            load(part(t[0], h)),
+            load(part(t[1], h)),
+            load(part(t[2], h)),
+        ];
+    }
     let [x, y, z] = leaf.nodes;
     for (k, ((x, y), z)) in x.iter().zip(y).zip(z).enumerate() {
         let p = [_mm512_set1_pd(*x), _mm512_set1_pd(*y), _mm512_set1_pd(*z)];
-        for h in 0..LEAF_TARGETS / 8 {
-            let r = reach_one(
-                &[
-                    load(part(t[0], h)),
-                    load(part(t[1], h)),
-                    load(part(t[2], h)),
-                ],
-                &p,
-            );
+        for (h, th) in tv.iter().enumerate() {
+            let r = reach_one(th, &p);
             store(part_mut(&mut sx[k], h), r.x);
             store(part_mut(&mut sy[k], h), r.y);
             store(part_mut(&mut sz[k], h), r.z);
