@@ -94,7 +94,7 @@ fn main() {
                 tolerance,
                 ..Default::default()
             };
-            let ev = p.evaluator(1);
+            let ev = p.evaluator(1, model);
             let (t_tree, c_tree) = best_of(2, || {
                 let mut all = vec![[0.0; 3]; targets.len()];
                 ev.add_velocities(&[&grid], model, rc, &targets, &mut all);

@@ -42,8 +42,15 @@ const FOUR_PI_INV: f64 = 1.0 / (4.0 * std::f64::consts::PI);
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum CoreModel {
-    /// Mook's cut-off, the paper's choice: zero induced velocity within the cut-off radius
-    /// (`K = 0` for `h <= rc`, 1 outside). Default because it is what the paper uses.
+    /// Mook's cut-off, the paper's choice: zero induced velocity within the cut-off radius of
+    /// the vortex segment (`K = 0` there, 1 outside). Default because it is what the paper
+    /// uses. "Within `rc` of the segment" is taken as the balls of radius `rc` about its two
+    /// ends and, between them, the points within `rc` of its line that see the segment under
+    /// an obtuse angle (`r1·r2 < 0`): the whole capsule but for a sliver of width
+    /// `rc³/|b − a|²` next to the end balls, where the velocity is bounded. A cut-off on the
+    /// distance to the infinite line instead would also zero far segments whose extension
+    /// passes near a target, however small their (exact) velocity there; that is noise in a
+    /// nearly flat wake, and a tree code's multipoles cannot reproduce it.
     #[default]
     MookCutoff,
     /// Lamb–Oseen viscous core: `K = 1 − exp(−1.25643 h²/rc²)` (peak velocity at `h = rc`).
@@ -100,11 +107,15 @@ impl VortexCore {
     }
 }
 
+/// Core factor `K` at distance `h` from the segment's line, for a target at `r1 = p − a`,
+/// `r2 = p − b` (which only Mook's cut-off needs, see [`CoreModel::MookCutoff`]).
 #[inline(always)]
-fn core_factor(model: CoreModel, h: f64, rc: f64) -> f64 {
+fn core_factor(model: CoreModel, h: f64, rc: f64, r1: V3, r2: V3) -> f64 {
     match model {
         CoreModel::MookCutoff => {
-            if h <= rc {
+            let cut =
+                (h <= rc && dot(r1, r2) < 0.0) || dot(r1, r1) <= rc * rc || dot(r2, r2) <= rc * rc;
+            if cut {
                 0.0
             } else {
                 1.0
@@ -117,7 +128,8 @@ fn core_factor(model: CoreModel, h: f64, rc: f64) -> f64 {
 
 /// Scalar reference: velocity \[m/s\] induced at `p` \[m\] by the segment `a`→`b` \[m\] of
 /// circulation `gamma` \[m²/s\], core `model` of radius `rc` \[m\]. Written in the textbook form
-/// `v = Γ K(h)/(4π h) (cosθ1 − cosθ2) ê`, independent of the vectorised kernel it checks.
+/// `v = Γ K(h)/(4π h) (cosθ1 − cosθ2) ê`, independent of the vectorised kernel it checks
+/// (with `cosθ1 − cosθ2` rationalised beyond the segment's ends, where it cancels).
 pub fn segment_velocity(
     p: [f64; 3],
     a: [f64; 3],
@@ -152,10 +164,18 @@ fn segment_velocity_of<const MODEL: u8>(p: V3, a: V3, b: V3, gamma: f64, rc: f64
     let c = cross(r1, r2);
     let cn = norm(c);
     let h = cn / l0;
-    let k = core_factor(model_of::<MODEL>(), h, rc);
-    let cos1 = dot(r0, r1) / (l0 * norm(r1));
-    let cos2 = dot(r0, r2) / (l0 * norm(r2));
-    let mag = gamma * k * FOUR_PI_INV / h * (cos1 - cos2);
+    let k = core_factor(model_of::<MODEL>(), h, rc, r1, r2);
+    let (n1, n2, t1, t2) = (norm(r1), norm(r2), dot(r0, r1), dot(r0, r2));
+    // cosθ1 − cosθ2 = (t1 n2 − t2 n1) / (l0 n1 n2). Beyond an end (t1, t2 of one sign) the
+    // terms cancel to nothing on the line's extension; there it is computed as the equal
+    // |r1 × r2|² (t1 + t2) / (l0 n1 n2 (t1 n2 + t2 n1)), from
+    // (t1 n2)² − (t2 n1)² = |r1 × r2|² (n1² − n2²) and n1² − n2² = t1 + t2.
+    let cos_diff = if t1 * t2 > 0.0 {
+        cn * cn * (t1 + t2) / (l0 * n1 * n2 * (t1 * n2 + t2 * n1))
+    } else {
+        (t1 * n2 - t2 * n1) / (l0 * n1 * n2)
+    };
+    let mag = gamma * k * FOUR_PI_INV / h * cos_diff;
     let v = crate::vec3::scale(c, mag / cn);
     // On the segment's line (or a degenerate segment): zero by symmetry; inside a cut-off core:
     // zero.
@@ -282,8 +302,11 @@ impl RingEdges<'_> {
 /// wake node seen from every control point; written out they cost about a sixth of dual numbers
 /// seeded one coordinate at a time.
 ///
-/// With `r1 = p − a`, `r2 = p − b`, `r0 = r1 − r2`, `c = r1 × r2`, `q = c·c` and
-/// `s = r0·(r1/|r1| − r2/|r2|)`, the velocity is `v = Γ/(4π) K(h) s c / q`, `h = √q/|r0|`.
+/// With `r1 = p − a`, `r2 = p − b`, `r0 = r1 − r2`, `c = r1 × r2`, `q = c·c`,
+/// `s = r0·(r1/|r1| − r2/|r2|)` and `tᵢ = r0·rᵢ`, the velocity is `v = Γ/(4π) K(h) G c` with
+/// `G = s / q`, `h = √q/|r0|`. Beyond an end (`t1 t2 > 0`) it is written as the equal
+/// `G = (t1 + t2) / (|r1| |r2| (t1 |r2| + t2 |r1|))`, which stays finite on the line's
+/// extension, where the velocity vanishes but its derivatives do not.
 pub fn segment_velocity_gradient(
     p: V3,
     a: V3,
@@ -292,60 +315,83 @@ pub fn segment_velocity_gradient(
     model: CoreModel,
     rc: f64,
 ) -> (V3, [[f64; 3]; 3], [[f64; 3]; 3]) {
+    use crate::vec3::{add, scale, sub};
     let zero = ([0.0; 3], [[0.0; 3]; 3], [[0.0; 3]; 3]);
-    let r1 = crate::vec3::sub(p, a);
-    let r2 = crate::vec3::sub(p, b);
-    let r0 = crate::vec3::sub(r1, r2);
+    let r1 = sub(p, a);
+    let r2 = sub(p, b);
+    let r0 = sub(r1, r2);
     let l0 = norm(r0);
     let c = cross(r1, r2);
     let q = dot(c, c);
-    if l0 == 0.0 || q == 0.0 {
+    let (t1, t2) = (dot(r0, r1), dot(r0, r2));
+    let beyond = t1 * t2 > 0.0;
+    if l0 == 0.0 || (q == 0.0 && !beyond) {
         return zero;
     }
     let cn = q.sqrt();
     let h = cn / l0;
-    let (k, dk) = core_factor_slope(model, h, rc);
+    let (k, dk) = core_factor_slope(model, h, rc, r1, r2);
     if k == 0.0 && dk == 0.0 {
         return zero;
     }
     let (n1, n2) = (norm(r1), norm(r2));
-    let u1 = crate::vec3::scale(r1, 1.0 / n1);
-    let u2 = crate::vec3::scale(r2, 1.0 / n2);
-    let du = crate::vec3::sub(u1, u2);
-    let s = dot(r0, du);
-    let f = gamma * FOUR_PI_INV / q;
-    let v = crate::vec3::scale(c, f * k * s);
-    // Gradients of s, q and h with respect to r1 and r2 (l0 moves with r0 = r1 − r2).
-    let ds1: V3 = std::array::from_fn(|i| du[i] + (r0[i] - u1[i] * dot(u1, r0)) / n1);
-    let ds2: V3 = std::array::from_fn(|i| -du[i] - (r0[i] - u2[i] * dot(u2, r0)) / n2);
-    let dq1 = crate::vec3::scale(cross(r2, c), 2.0);
-    let dq2 = crate::vec3::scale(cross(c, r1), 2.0);
-    let dh = |dq: V3, sign: f64| -> V3 {
-        std::array::from_fn(|i| dq[i] / (2.0 * cn * l0) - sign * h * r0[i] / (l0 * l0))
+    let u1 = scale(r1, 1.0 / n1);
+    let u2 = scale(r2, 1.0 / n2);
+    let dq1 = scale(cross(r2, c), 2.0);
+    let dq2 = scale(cross(c, r1), 2.0);
+    // G and its gradients with respect to r1 and r2 (r0 moves with both).
+    let (g, dg1, dg2) = if beyond {
+        let e = t1 * n2 + t2 * n1;
+        let d = n1 * n2 * e;
+        let g = (t1 + t2) / d;
+        let de1 = add(add(scale(add(r1, r0), n2), scale(r2, n1)), scale(u1, t2));
+        let de2 = add(add(scale(r1, -n2), scale(u2, t1)), scale(sub(r0, r2), n1));
+        let dd1 = add(scale(u1, n2 * e), scale(de1, n1 * n2));
+        let dd2 = add(scale(u2, n1 * e), scale(de2, n1 * n2));
+        // t1 + t2 = |r1|² − |r2|².
+        let dg1: V3 = std::array::from_fn(|i| (2.0 * r1[i] - g * dd1[i]) / d);
+        let dg2: V3 = std::array::from_fn(|i| (-2.0 * r2[i] - g * dd2[i]) / d);
+        (g, dg1, dg2)
+    } else {
+        let du = sub(u1, u2);
+        let s = dot(r0, du);
+        let ds1: V3 = std::array::from_fn(|i| du[i] + (r0[i] - u1[i] * dot(u1, r0)) / n1);
+        let ds2: V3 = std::array::from_fn(|i| -du[i] - (r0[i] - u2[i] * dot(u2, r0)) / n2);
+        let grad =
+            |ds: V3, dq: V3| -> V3 { std::array::from_fn(|i| ds[i] / q - s * dq[i] / (q * q)) };
+        (s / q, grad(ds1, dq1), grad(ds2, dq2))
     };
-    let (dh1, dh2) = (dh(dq1, 1.0), dh(dq2, -1.0));
-    // ∂v/∂r = f [c (s k' ∇h + k ∇s − k s ∇q / q)ᵀ + k s ∂c/∂r], ∂c/∂r1 = −[r2]×, ∂c/∂r2 = [r1]×.
-    let jac = |ds: V3, dq: V3, dh: V3, dc: [[f64; 3]; 3]| -> [[f64; 3]; 3] {
-        let g: V3 = std::array::from_fn(|j| s * dk * dh[j] + k * ds[j] - k * s * dq[j] / q);
-        std::array::from_fn(|i| std::array::from_fn(|j| f * (c[i] * g[j] + k * s * dc[i][j])))
+    let w = gamma * FOUR_PI_INV;
+    let v = scale(c, w * k * g);
+    // dK/dh ∇h, where the core has a slope (never on the line itself, where dK/dh = 0).
+    let slope = |dq: V3, sign: f64| -> V3 {
+        if dk == 0.0 {
+            return [0.0; 3];
+        }
+        std::array::from_fn(|i| dk * (dq[i] / (2.0 * cn * l0) - sign * h * r0[i] / (l0 * l0)))
     };
-    let skew = |w: V3, sign: f64| -> [[f64; 3]; 3] {
+    // ∂v/∂r = Γ/(4π) [c (G K' ∇h + K ∇G)ᵀ + K G ∂c/∂r], ∂c/∂r1 = −[r2]×, ∂c/∂r2 = [r1]×.
+    let jac = |dg: V3, kh: V3, dc: [[f64; 3]; 3]| -> [[f64; 3]; 3] {
+        let t: V3 = std::array::from_fn(|j| g * kh[j] + k * dg[j]);
+        std::array::from_fn(|i| std::array::from_fn(|j| w * (c[i] * t[j] + k * g * dc[i][j])))
+    };
+    let skew = |v: V3, sign: f64| -> [[f64; 3]; 3] {
         [
-            [0.0, -sign * w[2], sign * w[1]],
-            [sign * w[2], 0.0, -sign * w[0]],
-            [-sign * w[1], sign * w[0], 0.0],
+            [0.0, -sign * v[2], sign * v[1]],
+            [sign * v[2], 0.0, -sign * v[0]],
+            [-sign * v[1], sign * v[0], 0.0],
         ]
     };
-    let j1 = jac(ds1, dq1, dh1, skew(r2, -1.0));
-    let j2 = jac(ds2, dq2, dh2, skew(r1, 1.0));
+    let j1 = jac(dg1, slope(dq1, 1.0), skew(r2, -1.0));
+    let j2 = jac(dg2, slope(dq2, -1.0), skew(r1, 1.0));
     // r1 = p − a and r2 = p − b: the end points move the other way.
     let neg = |m: [[f64; 3]; 3]| m.map(|row| row.map(|x| -x));
     (v, neg(j1), neg(j2))
 }
 
 /// [`core_factor`] and its slope `dK/dh` \[1/m\] (zero on both sides of the cut-off).
-fn core_factor_slope(model: CoreModel, h: f64, rc: f64) -> (f64, f64) {
-    let k = core_factor(model, h, rc);
+fn core_factor_slope(model: CoreModel, h: f64, rc: f64, r1: V3, r2: V3) -> (f64, f64) {
+    let k = core_factor(model, h, rc, r1, r2);
     let dk = match model {
         CoreModel::MookCutoff => 0.0,
         CoreModel::LambOseen => {
@@ -495,7 +541,7 @@ pub(crate) fn pair_factor<const MODEL: u8>(
         (_, false) => (sum * cross2 * qn, n12 * (n12 + d12) * qd),
     };
     let inside = match MODEL {
-        0 => cross2 <= rc2 * r0sq,
+        0 => (abreast && cross2 <= rc2 * r0sq) || n1 * n1 <= rc2 || n2 * n2 <= rc2,
         _ => r0sq == 0.0 || n12 == 0.0,
     };
     (if inside { 0.0 } else { num / den }, [cx, cy, cz])

@@ -24,11 +24,11 @@
 //! otherwise its children are opened, and leaves are summed directly with the segment formula
 //! and core model of [`crate::biot_savart`], vectorised over the block's targets, each leaf's
 //! nodes shared by its edges as in the ring-lattice kernel. Vortex cores matter only in the
-//! near field, which is always direct. (The Mook cut-off of the direct kernel also drops a far
-//! segment whose line, not the segment itself, passes within the core radius of a target; the
-//! multipole keeps its small velocity. On long straight wakes this difference, not the
-//! truncation, can dominate the error against direct summation: see
-//! `benches/tree_induction.rs`.)
+//! near field, which is always direct. (The smooth cores act on the distance to a segment's
+//! infinite line, so they also damp a far segment whose line passes within the core radius of
+//! a target; the multipole keeps its small velocity, and on long straight wakes this
+//! difference, not the truncation, can dominate the error against direct summation. Mook's
+//! cut-off acts on the distance to the segment itself and has no such far effect.)
 //!
 //! Sources and targets are both sorted into k-d trees (median split of the longest side,
 //! deterministic). Blocks of targets run in parallel on rayon, each with its own fixed traversal
@@ -75,11 +75,12 @@ pub struct InductionParams {
     /// Requested relative RMS error of the tree code's induced velocities against direct
     /// summation \[-\], > 0. Default 1e-7: with it the lift histories of the rigid free-wake
     /// tests (rect-ar8, a HALE-like half wing) move by less than 1e-7 relative.
-    /// Met for vortex cores up to about a tenth of a panel. Larger cores damp far segments whose
-    /// infinite line passes near a target (the direct kernel's core acts on that distance),
-    /// which the multipoles cannot. On a rolled-up wake, with the Mook cut-off at a fifth of a
-    /// panel the error is 1.3x the tolerance at 1e-7; with any core at half a panel it is
-    /// 1.5-2.6x at 1e-5 and 6-9x at 1e-7 (`tests/tree_induction.rs`).
+    /// With Mook's cut-off, which acts on the distance to each segment, it is met for any core
+    /// radius (on a rolled-up wake with the cut-off at half a panel: 0.49x the tolerance at
+    /// 1e-5, 0.31x at 1e-7). The smooth cores act on the distance to each segment's infinite
+    /// line and so also damp far segments lined up with a target, which the multipoles cannot:
+    /// met for those cores up to about a tenth of a panel; at half a panel the error is
+    /// 1.5-2.6x the tolerance at 1e-5 and 6-9x at 1e-7 (`tests/tree_induction.rs`).
     pub tolerance: f64,
     /// Segments (images included) of the wake rows behind the first from which
     /// [`Induction::Auto`] uses the tree code \[-\], >= 1. Default 8000. Those rows do not move
@@ -107,22 +108,27 @@ impl InductionParams {
         Ok(())
     }
 
-    /// Barnes–Hut opening ratio for the tolerance, `θ = (tolerance / 0.1)^(1/6)`, at most 0.7.
-    /// On the tests' wakes (random, clustered, rolled-up, at tolerances 1e-3 to 1e-7) the RMS
-    /// error of the hexadecapole expansion is `C θ⁶` with `C` from 0.0007 to 0.013. The margin
-    /// is wider than that because the cut-off core's zero for a segment whose line passes
-    /// within `rc` of a target, however far away, is an error the expansion cannot see: on the
-    /// benchmark's flat wake sheet `C = 0.04` gave 1.14e-7 at a tolerance of 1e-7, `C = 0.1`
-    /// gives 9.4e-8 (`benches/tree_induction.rs`).
-    pub fn opening_ratio(&self) -> f64 {
-        (self.tolerance / 0.1).powf(1.0 / 6.0).min(0.7)
+    /// Barnes–Hut opening ratio for the tolerance and the core `model`,
+    /// `θ = (tolerance / C)^(1/6)`, at most 0.7. On the tests' wakes (random, clustered,
+    /// rolled-up, at tolerances 1e-3 to 1e-7) the RMS error of the hexadecapole expansion with
+    /// Mook's cut-off is `C θ⁶` with `C` from 0.0006 to 0.012 (0.0033 on the benchmark's wake
+    /// sheet), so `C = 0.02` for it. The smooth cores keep `C = 0.1`: they damp far segments
+    /// whose infinite line passes within `rc` of a target, however far away, an error the
+    /// expansion cannot see (on the benchmark's sheet, with the cut-off then also acting on
+    /// the line, `C = 0.04` gave 1.14e-7 at a tolerance of 1e-7).
+    pub fn opening_ratio(&self, model: CoreModel) -> f64 {
+        let c = match model {
+            CoreModel::MookCutoff => 0.02,
+            CoreModel::LambOseen | CoreModel::Vatistas2 => 0.1,
+        };
+        (self.tolerance / c).powf(1.0 / 6.0).min(0.7)
     }
 
     /// The evaluator for a step whose wake rows behind the first have `fixed_segments`
-    /// segments.
-    pub fn evaluator(&self, fixed_segments: usize) -> Evaluator {
+    /// segments, with vortex core `model`.
+    pub fn evaluator(&self, fixed_segments: usize, model: CoreModel) -> Evaluator {
         let tree = Evaluator::Tree {
-            theta: self.opening_ratio(),
+            theta: self.opening_ratio(model),
         };
         match self.method {
             Induction::Direct => Evaluator::Direct,

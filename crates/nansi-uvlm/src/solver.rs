@@ -511,7 +511,7 @@ impl Uvlm {
         let behind = rows.saturating_sub(1);
         let images = if self.params.symmetry { 2 } else { 1 };
         let fixed_segments = RingGrid::edge_count(behind, self.panels.ns) * images;
-        let evaluator = self.params.induction.evaluator(fixed_segments);
+        let evaluator = self.params.induction.evaluator(fixed_segments, model);
         // Direct: every row here; tree: the rows that move with the surface here, the rest from
         // the kept tree.
         let moving = match evaluator {

@@ -76,10 +76,21 @@ fn segment_velocity_gradient_equals_central_differences() {
     for model in MODELS {
         for case in 0..200 {
             let (a, b) = (rng.point(1.0), rng.point(1.0));
-            // Every fourth target close to the segment's line, so the core matters.
+            // Every fourth target close to the segment's line, so the core matters; every
+            // fourth on or next to the line's extension beyond an end, where the velocity
+            // vanishes but its derivatives do not.
             let p = if case % 4 == 0 {
                 let s = rng.next().abs();
                 let d = rng.point(0.04);
+                std::array::from_fn(|i| a[i] + s * (b[i] - a[i]) + d[i])
+            } else if case % 4 == 1 {
+                let s = 1.1 + rng.next().abs();
+                let s = if case % 8 == 1 { s } else { 1.0 - s };
+                let d = if case % 3 == 0 {
+                    [0.0; 3]
+                } else {
+                    rng.point(1e-3)
+                };
                 std::array::from_fn(|i| a[i] + s * (b[i] - a[i]) + d[i])
             } else {
                 rng.point(1.5)
@@ -94,7 +105,9 @@ fn segment_velocity_gradient_equals_central_differences() {
                     "{model:?} velocity"
                 );
             }
-            // Cut-off core: the derivative does not exist at the cut-off; skip targets near it.
+            // Cut-off core: the derivative does not exist at the cut-off (within rc of the
+            // line abreast of the segment, or of an end); skip targets near it.
+            let dist = |e: [f64; 3]| (0..3).map(|i| (p[i] - e[i]).powi(2)).sum::<f64>().sqrt();
             let h = {
                 let r0: [f64; 3] = std::array::from_fn(|i| b[i] - a[i]);
                 let r1: [f64; 3] = std::array::from_fn(|i| p[i] - a[i]);
@@ -106,7 +119,8 @@ fn segment_velocity_gradient_equals_central_differences() {
                 (c.iter().map(|x| x * x).sum::<f64>() / r0.iter().map(|x| x * x).sum::<f64>())
                     .sqrt()
             };
-            if model == CoreModel::MookCutoff && (h - rc).abs() < 1e-3 {
+            let near_edge = [h, dist(a), dist(b)].iter().any(|d| (d - rc).abs() < 1e-3);
+            if model == CoreModel::MookCutoff && near_edge {
                 continue;
             }
             let e = 1e-4;
@@ -167,6 +181,82 @@ fn biot_savart_finite_on_segment_and_extension() {
             if model == CoreModel::MookCutoff && rc > 0.0 {
                 assert_eq!(v[0], [0.0; 3]);
             }
+        }
+    }
+}
+
+/// Regression: Mook's cut-off zeroed every segment whose infinite line passed within `rc` of
+/// the target, however far the segment (the paper's cut-off is "within the cutoff radius of
+/// the vortex segment"). Now a target lined up with a segment beyond its end gets the exact
+/// Biot–Savart velocity, from every kernel; abreast of the segment within `rc`, and within
+/// `rc` of an end, the velocity is zero. The exact value is `Γ/(4π h) (cosθ1 − cosθ2)` for a
+/// unit segment along x and a target at distance `h` from its line.
+#[test]
+fn mook_cut_off_zeroes_within_rc_of_the_segment_not_of_its_line() {
+    let (a, b, rc) = ([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], 0.01);
+    let exact = |x: f64, h: f64| {
+        let (c1, c2) = (x / x.hypot(h), (x - 1.0) / (x - 1.0).hypot(h));
+        (c1 - c2) / (4.0 * std::f64::consts::PI * h)
+    };
+    let lined_up = [[3.0, 0.5 * rc], [-0.02, 0.5 * rc], [1.008, 0.9 * rc]];
+    let cut = [
+        [0.5, 0.5 * rc],
+        [0.999, 0.9 * rc],
+        [-0.004, 0.003],
+        [1.0, 0.0099],
+    ];
+    let targets: Vec<[f64; 3]> = lined_up
+        .iter()
+        .chain(&cut)
+        .map(|&[x, h]| [x, 0.0, h])
+        .collect();
+    let mut set = SegmentSet::new();
+    set.push(a, b, 1.0);
+    // The same segment as the first edge of a one-ring lattice (its other edges far away).
+    let grid = RingGrid::new(
+        1,
+        1,
+        |i, j| [j as f64, 40.0 * i as f64, 0.0],
+        |_, _| 1.0,
+        false,
+    );
+    let mut on_grid = vec![[0.0; 3]; targets.len()];
+    nansi_uvlm::biot_savart::add_grid_velocities(
+        &[&grid],
+        CoreModel::MookCutoff,
+        rc,
+        &targets,
+        &mut on_grid,
+    );
+    let others: Vec<[f64; 3]> = targets
+        .iter()
+        .map(|p| {
+            let e = |a, b| segment_velocity(*p, a, b, 1.0, CoreModel::MookCutoff, rc);
+            let (n0, n1) = ([0.0, 40.0, 0.0], [1.0, 40.0, 0.0]);
+            let (s1, s2, s3) = (e(b, n1), e(n1, n0), e(n0, a));
+            [0, 1, 2].map(|c| s1[c] + s2[c] + s3[c])
+        })
+        .collect();
+    let v = induced_velocities(&set, CoreModel::MookCutoff, rc, &targets);
+    for (k, p) in targets.iter().enumerate() {
+        let r = segment_velocity(*p, a, b, 1.0, CoreModel::MookCutoff, rc);
+        let g = [0, 1, 2].map(|c| on_grid[k][c] - others[k][c]);
+        if k < lined_up.len() {
+            let want = -exact(p[0], p[2]);
+            for (name, w) in [("reference", r), ("kernel", v[k]), ("lattice kernel", g)] {
+                let off = [w[0], w[1] - want, w[2]].map(f64::abs);
+                assert!(
+                    off.iter().all(|x| *x <= 1e-9 * want.abs()),
+                    "{name} at {p:?}: {w:?}, exact (0, {want:e}, 0)"
+                );
+            }
+        } else {
+            assert_eq!(r, [0.0; 3], "reference at {p:?}");
+            assert_eq!(v[k], [0.0; 3], "kernel at {p:?}");
+            assert!(
+                g.iter().all(|x| x.abs() < 1e-14),
+                "lattice kernel at {p:?}: {g:?}"
+            );
         }
     }
 }

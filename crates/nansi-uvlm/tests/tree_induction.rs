@@ -119,9 +119,13 @@ fn tree_error(case: &Case, tolerance: f64, model: CoreModel) -> (f64, f64) {
         ..Default::default()
     };
     let mut tree = vec![[0.0; 3]; case.targets.len()];
-    params
-        .evaluator(1)
-        .add_velocities(&[&case.grid], model, case.rc, &case.targets, &mut tree);
+    params.evaluator(1, model).add_velocities(
+        &[&case.grid],
+        model,
+        case.rc,
+        &case.targets,
+        &mut tree,
+    );
     let n2 = |v: [f64; 3]| v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
     let (mut e2, mut v2, mut emax) = (0.0, 0.0, 0.0f64);
     for (t, d) in tree.iter().zip(&direct) {
@@ -149,6 +153,26 @@ fn tree_code_meets_requested_tolerance() {
             );
             assert!(rms < tol, "{}: tolerance {tol}: RMS error {rms}", case.name);
         }
+    }
+}
+
+/// Regression: with Mook's cut-off at half a panel the tree missed its tolerance 6-9 times at
+/// 1e-7, because the direct kernel's cut-off zeroed far segments whose infinite line passed
+/// within `rc` of a target, which no multipole reproduces. The cut-off now acts on the
+/// distance to the segment (as the paper says), and the tree meets the tolerance with it.
+#[test]
+fn tree_meets_its_tolerance_with_a_cut_off_of_half_a_panel() {
+    let case = Case {
+        rc: 50.0 * rolled_up_case().rc,
+        ..rolled_up_case()
+    };
+    for tol in [1e-5, 1e-7] {
+        let (rms, max) = tree_error(&case, tol, CoreModel::MookCutoff);
+        println!(
+            "Mook cut-off {:.3} m: tolerance {tol:.0e}: RMS error {rms:.2e}, max {max:.2e}",
+            case.rc
+        );
+        assert!(rms < tol, "tolerance {tol}: RMS error {rms}");
     }
 }
 

@@ -48,7 +48,7 @@ pub(super) fn available() -> bool {
 
 #[target_feature(enable = "avx512f")]
 #[inline]
-fn reach(t: &[[__m512d; 3]; H], x: f64, y: f64, z: f64) -> [Reach; H] {
+fn reach<const MODEL: u8>(t: &[[__m512d; 3]; H], x: f64, y: f64, z: f64, rc2: f64) -> [Reach; H] {
     let p = [_mm512_set1_pd(x), _mm512_set1_pd(y), _mm512_set1_pd(z)];
     let mut r = [Reach {
         x: p[0],
@@ -57,14 +57,17 @@ fn reach(t: &[[__m512d; 3]; H], x: f64, y: f64, z: f64) -> [Reach; H] {
         n: p[0],
     }; H];
     for (rh, th) in r.iter_mut().zip(t) {
-        *rh = reach_one(th, &p);
+        *rh = reach_one::<MODEL>(th, &p, rc2);
     }
     r
 }
 
+/// The block's distances to node `p`. For Mook's cut-off (`MODEL` 0) a distance within the
+/// core radius (`|r|² <= rc2`) is given as zero, which [`edge`] reads as a target in the
+/// node's end ball.
 #[target_feature(enable = "avx512f")]
 #[inline]
-fn reach_one(t: &[__m512d; 3], p: &[__m512d; 3]) -> Reach {
+fn reach_one<const MODEL: u8>(t: &[__m512d; 3], p: &[__m512d; 3], rc2: f64) -> Reach {
     let rx = _mm512_sub_pd(t[0], p[0]);
     let ry = _mm512_sub_pd(t[1], p[1]);
     let rz = _mm512_sub_pd(t[2], p[2]);
@@ -73,7 +76,11 @@ fn reach_one(t: &[__m512d; 3], p: &[__m512d; 3]) -> Reach {
     let su = _mm512_mul_pd(s, u);
     // s = 0 (the target on the node): the estimate is infinite and s u is NaN; the distance
     // is exactly zero. A NaN s stays NaN.
-    let positive = _mm512_cmp_pd_mask::<_CMP_NEQ_UQ>(s, _mm512_setzero_pd());
+    let positive = if MODEL == 0 {
+        _mm512_cmp_pd_mask::<_CMP_NLE_UQ>(s, _mm512_set1_pd(rc2))
+    } else {
+        _mm512_cmp_pd_mask::<_CMP_NEQ_UQ>(s, _mm512_setzero_pd())
+    };
     Reach {
         x: rx,
         y: ry,
@@ -118,12 +125,16 @@ fn edge<const MODEL: u8>(a: &Reach, b: &Reach, g: f64, l2: f64, rc2: f64, acc: &
     let abreast = _mm512_cmp_pd_mask::<_CMP_LT_OQ>(d12, _mm512_setzero_pd());
     let ahead = _mm512_add_pd(n12, d12);
     let (num, den, outside) = if MODEL == 0 {
-        // Mook cut-off: zero within rc of the segment's line (NaN stays NaN: not <=) and for a
-        // degenerate edge, whose fused cross product leaves a rounding residue, not zero.
+        // Mook cut-off: zero within rc of the segment (abreast of it and within rc of its
+        // line, or in an end ball, where reach_one gave a zero distance; NaN stays NaN), and
+        // for a degenerate edge, whose fused cross product leaves a rounding residue, not zero.
         let outside = if l2 == 0.0 {
             0
         } else {
-            _mm512_cmp_pd_mask::<_CMP_NLE_UQ>(cross2, _mm512_set1_pd(rc2 * l2))
+            let on_line =
+                _mm512_mask_cmp_pd_mask::<_CMP_LE_OQ>(abreast, cross2, _mm512_set1_pd(rc2 * l2));
+            let clear = _mm512_cmp_pd_mask::<_CMP_NEQ_UQ>(n12, _mm512_setzero_pd());
+            clear & !on_line
         };
         let num = _mm512_mask_mul_pd(sum, abreast, sum, _mm512_sub_pd(n12, d12));
         let den = _mm512_mul_pd(n12, _mm512_mask_blend_pd(abreast, ahead, cross2));
@@ -197,7 +208,7 @@ fn add_grid<const MODEL: u8>(
             &grid.g_span[i * c..(i + 1) * c],
             &grid.l2_span[i * c..(i + 1) * c],
         );
-        let mut left = reach(t, x[0], y[0], z[0]);
+        let mut left = reach::<MODEL>(t, x[0], y[0], z[0], rc2);
         let rest = x[1..]
             .iter()
             .zip(&y[1..])
@@ -206,7 +217,7 @@ fn add_grid<const MODEL: u8>(
         if i == 0 {
             row.push(left);
             for (((x, y), z), (g, l2)) in rest {
-                let here = reach(t, *x, *y, *z);
+                let here = reach::<MODEL>(t, *x, *y, *z, rc2);
                 edges::<MODEL>(&left, &here, *g, *l2, rc2, acc);
                 row.push(here);
                 left = here;
@@ -219,7 +230,7 @@ fn add_grid<const MODEL: u8>(
         row[0] = left;
         let chords = gc[1..].iter().zip(&lc[1..]).zip(row[1..].iter_mut());
         for ((((x, y), z), (g, l2)), ((gc, lc), up)) in rest.zip(chords) {
-            let here = reach(t, *x, *y, *z);
+            let here = reach::<MODEL>(t, *x, *y, *z, rc2);
             edges::<MODEL>(&left, &here, *g, *l2, rc2, acc);
             edges::<MODEL>(up, &here, *gc, *lc, rc2, acc);
             *up = here;
@@ -366,7 +377,7 @@ pub(crate) fn add_leaf<const MODEL: u8>(
     for (k, ((x, y), z)) in x.iter().zip(y).zip(z).enumerate() {
         let p = [_mm512_set1_pd(*x), _mm512_set1_pd(*y), _mm512_set1_pd(*z)];
         for (h, th) in tv.iter().enumerate() {
-            let r = reach_one(th, &p);
+            let r = reach_one::<MODEL>(th, &p, rc2);
             store(part_mut(&mut sx[k], h), r.x);
             store(part_mut(&mut sy[k], h), r.y);
             store(part_mut(&mut sz[k], h), r.z);
