@@ -182,6 +182,44 @@ fn free_wake_run_is_bitwise_identical_on_1_and_2_threads() {
     assert_eq!(on(1), on(2));
 }
 
+/// Regression: Mook's cut-off acted on the distance to each segment's infinite line, so a
+/// free wake's nodes, which lie close to the lines of their own row's nearly straight spanwise
+/// edges, lost the (small, exact) velocity of those edges wherever they came within the cut-off
+/// radius of their lines. The radius is numerical, a regularisation of the singular filament,
+/// yet it moved the result: the AR 10 sudden start's lift (6 x 24 panels, α = 5°, 60 steps of
+/// a sixth of a chord) changed by 3.0e-6 of its final value between a radius of 1 % and 0.1 %
+/// of a panel (with the shipped HALE, 40 s: tip deflection 1.9e-4, twist 3.8e-4 of their
+/// peaks). On the distance to the segment, the lift is the same for both radii.
+#[test]
+fn free_wake_lift_does_not_depend_on_the_cut_off_radius() {
+    let fs = Freestream::from_alpha(10.0, 5f64.to_radians()).unwrap();
+    let cl = |fraction: f64| -> Vec<f64> {
+        let mut params = UvlmParams::default();
+        params.core.radius = CoreRadius::PanelFraction(fraction);
+        let run = RigidRun {
+            lattice: Lattice::from_geometry(&WingGeometry::rectangular(10.0, 1.0, 6, 24)).unwrap(),
+            params,
+            motion: RigidMotion::default(),
+            dt_s: 1.0 / 6.0 / 10.0,
+            steps: 60,
+            reference: Reference::new(fs.velocity_m_s, 10.0, 1.0, [0.25, 0.0, 0.0]).unwrap(),
+            stall: None,
+        };
+        let h = simulate_rigid(&run, &fs).unwrap();
+        h.records.iter().map(|r| r.coefficients.cl).collect()
+    };
+    let (a, b) = (cl(0.01), cl(0.001));
+    let end = a.last().unwrap().abs();
+    let worst = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+        / end;
+    println!("CL history, cut-off at 1 % against 0.1 % of a panel: {worst:.1e} of the final CL");
+    assert!(worst <= 1e-10, "{worst:e}");
+}
+
 /// Free-wake roll-up (paper §III.C, Fig. 3): after 3 chords of a sudden start of an AR 4 wing
 /// at α = 10°, the wake behind the mid span has moved down (downwash) relative to the
 /// prescribed wake (checked half-way down the wake: the oldest row is the starting vortex,
