@@ -188,7 +188,7 @@ fn free_wake_run_is_bitwise_identical_on_1_and_2_threads() {
 /// radius of their lines. The radius is numerical, a regularisation of the singular filament,
 /// yet it moved the result: the AR 10 sudden start's lift (6 x 24 panels, α = 5°, 60 steps of
 /// a sixth of a chord) changed by 3.0e-6 of its final value between a radius of 1 % and 0.1 %
-/// of a panel (with the shipped HALE, 40 s: tip deflection 1.9e-4, twist 3.8e-4 of their
+/// of a panel (the shipped HALE over its first 15 s: tip deflection 1.9e-4, twist 3.8e-4 of their
 /// peaks). On the distance to the segment, the lift is the same for both radii.
 #[test]
 fn free_wake_lift_does_not_depend_on_the_cut_off_radius() {
