@@ -84,9 +84,9 @@ fn main() {
             direct_at(rc);
         });
         let (t_direct, c_direct) = (t_direct * scale, c_direct * scale);
-        // Without a core the direct kernel drops no far segment whose line passes within rc of
-        // a target (the cut-off's artefact, which a multipole does not see): the error left is
-        // the tree code's own.
+        // Without a core the direct kernel zeroes nothing: the error left is the tree code's
+        // own truncation. (Mook's cut-off acts on the distance to each segment, so it only
+        // acts on near pairs, which the tree sums directly too; the two errors are close.)
         let direct_no_core = direct_at(0.0);
         for &tolerance in &tolerances {
             let p = InductionParams {

@@ -2,8 +2,10 @@
 //!
 //! The velocity induced at `p` by a segment from `a` to `b` of circulation Γ is
 //! `v = Γ/(4π) (r1 × r2)/|r1 × r2|² r0·(r1/|r1| − r2/|r2|)`, `r1 = p − a`, `r2 = p − b`,
-//! `r0 = b − a`, multiplied by a core factor `K(h)` of the distance `h` from the segment's line.
-//! Every core model gives a finite value (zero) on the segment and on its extension.
+//! `r0 = b − a`, multiplied by a core factor `K`: of the distance `h` from the segment's line
+//! for the smooth cores, and zero within the cut-off radius of the segment itself for Mook's
+//! ([`CoreModel::MookCutoff`]). Every core model gives a finite value on the segment, and zero
+//! there and on its extension.
 //!
 //! Implementations: [`segment_velocity`], a plain scalar reference written in the textbook form
 //! (distance, angles); the general kernel [`add_induced_velocities`] over a [`SegmentSet`]
@@ -153,8 +155,9 @@ const fn model_of<const MODEL: u8>() -> CoreModel {
     }
 }
 
-/// [`segment_velocity`] for one core model, branch-free (the degenerate cases select zero at
-/// the end), so that [`segment_velocities`] vectorises it lane by lane with the same results.
+/// [`segment_velocity`] for one core model, without early returns (the degenerate cases
+/// select zero at the end, the two forms of `cosθ1 − cosθ2` are a select), so that
+/// [`segment_velocities`] vectorises it lane by lane with the same results.
 #[inline(always)]
 fn segment_velocity_of<const MODEL: u8>(p: V3, a: V3, b: V3, gamma: f64, rc: f64) -> V3 {
     let r0 = crate::vec3::sub(b, a);
@@ -171,9 +174,9 @@ fn segment_velocity_of<const MODEL: u8>(p: V3, a: V3, b: V3, gamma: f64, rc: f64
     // |r1 × r2|² (t1 + t2) / (l0 n1 n2 (t1 n2 + t2 n1)), from
     // (t1 n2)² − (t2 n1)² = |r1 × r2|² (n1² − n2²) and n1² − n2² = t1 + t2.
     let cos_diff = if t1 * t2 > 0.0 {
-        cn * cn * (t1 + t2) / (l0 * n1 * n2 * (t1 * n2 + t2 * n1))
+        cn * cn * (t1 + t2) / (l0 * (n1 * n2) * (t1 * n2 + t2 * n1))
     } else {
-        (t1 * n2 - t2 * n1) / (l0 * n1 * n2)
+        (t1 * n2 - t2 * n1) / (l0 * (n1 * n2))
     };
     let mag = gamma * k * FOUR_PI_INV / h * cos_diff;
     let v = crate::vec3::scale(c, mag / cn);
@@ -297,8 +300,9 @@ impl RingEdges<'_> {
 
 /// [`segment_velocity`] with its exact derivatives with respect to the end points: the velocity
 /// \[m/s\] and the Jacobians `∂v/∂a`, `∂v/∂b` \[1/s\] (row: velocity component, column: end
-/// point coordinate). Zero with zero derivatives where [`segment_velocity`] is zero by its
-/// degenerate cases or the cut-off core. The frequency-domain linearisation needs these for every
+/// point coordinate). Zero with zero derivatives for a degenerate segment, on the segment
+/// itself and inside the cut-off core; on the line's extension beyond an end the velocity is
+/// zero but its derivatives are not. The frequency-domain linearisation needs these for every
 /// wake node seen from every control point; written out they cost about a sixth of dual numbers
 /// seeded one coordinate at a time.
 ///
@@ -1020,7 +1024,7 @@ mod tests {
 
     /// Both ring-lattice kernels against the scalar reference, at targets where the formula
     /// is delicate: on nodes, on edges and their extensions, inside and just outside the core,
-    /// and a few chords away (farther, the textbook reference loses digits to cos θ1 − cos θ2).
+    /// and a few chords away.
     /// The lattice's first edge is collapsed to a point (a degenerate tip), and there are 37
     /// targets, so that the AVX-512 kernel's last block is partly empty. A NaN target gives NaN.
     #[test]

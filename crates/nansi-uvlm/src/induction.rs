@@ -74,10 +74,10 @@ pub struct InductionParams {
     pub method: Induction,
     /// Requested relative RMS error of the tree code's induced velocities against direct
     /// summation \[-\], > 0. Default 1e-7: with it the lift histories of the rigid free-wake
-    /// tests (rect-ar8, a HALE-like half wing) move by less than 1e-7 relative.
-    /// With Mook's cut-off, which acts on the distance to each segment, it is met for any core
-    /// radius (on a rolled-up wake with the cut-off at half a panel: 0.49x the tolerance at
-    /// 1e-5, 0.31x at 1e-7). The smooth cores act on the distance to each segment's infinite
+    /// tests (rect-ar8, a HALE-like half wing) move by less than 1e-7 relative (9.0e-9, 4.7e-8).
+    /// With Mook's cut-off, which acts on the distance to each segment, it is met for cores up
+    /// to at least half a panel (on a rolled-up wake with the cut-off at half a panel: 0.49x the
+    /// tolerance at 1e-5, 0.31x at 1e-7). The smooth cores act on the distance to each segment's infinite
     /// line and so also damp far segments lined up with a target, which the multipoles cannot:
     /// met for those cores up to about a tenth of a panel; at half a panel the error is
     /// 1.5-2.6x the tolerance at 1e-5 and 6-9x at 1e-7 (`tests/tree_induction.rs`).

@@ -41,7 +41,7 @@ pub struct UvlmParams {
     /// Air density ρ \[kg/m³\]. Default 1.225, ISA sea level.
     pub density_kg_m3: f64,
     /// Vortex core of every segment (bound and wake). Default: Mook cut-off (the paper's) at 1 %
-    /// of the mean panel length.
+    /// of the shortest panel edge.
     pub core: VortexCore,
     /// Free or prescribed wake. Default free, as in the paper.
     pub wake_model: WakeModel,

@@ -261,6 +261,32 @@ fn mook_cut_off_zeroes_within_rc_of_the_segment_not_of_its_line() {
     }
 }
 
+/// Reversing a segment negates the scalar reference bit for bit (the ring lattices' influence
+/// matrices sum each shared edge in either ring's sense and rely on it), beyond the ends too,
+/// where the reference takes its rationalised form.
+#[test]
+fn reversed_segment_gives_the_negated_velocity_exactly() {
+    let mut rng = Lcg(5);
+    for model in MODELS {
+        for k in 0..2000 {
+            let (a, b) = (rng.point(1.0), rng.point(1.0));
+            let p = if k % 2 == 0 {
+                let s = 1.0 + rng.next().abs() * (if k % 4 == 0 { 1.0 } else { -2.0 });
+                let d = rng.point(0.05);
+                std::array::from_fn(|i| a[i] + s * (b[i] - a[i]) + d[i])
+            } else {
+                rng.point(1.5)
+            };
+            let g = rng.next();
+            let (v, w) = (
+                segment_velocity(p, a, b, g, model, 0.02),
+                segment_velocity(p, b, a, g, model, 0.02),
+            );
+            assert_eq!(v, w.map(|x| -x), "{model:?} at {p:?}, segment {a:?} {b:?}");
+        }
+    }
+}
+
 /// The same numbers on 1 and 2 threads (each target's sum runs in a fixed order).
 #[test]
 fn biot_savart_kernel_is_deterministic_across_thread_counts() {
