@@ -115,8 +115,10 @@ impl VortexCore {
 fn core_factor(model: CoreModel, h: f64, rc: f64, r1: V3, r2: V3) -> f64 {
     match model {
         CoreModel::MookCutoff => {
-            let cut =
-                (h <= rc && dot(r1, r2) < 0.0) || dot(r1, r1) <= rc * rc || dot(r2, r2) <= rc * rc;
+            // Non-short-circuit, so that lane loops over it stay branch-free.
+            let cut = (h <= rc) & (dot(r1, r2) < 0.0)
+                | (dot(r1, r1) <= rc * rc)
+                | (dot(r2, r2) <= rc * rc);
             if cut {
                 0.0
             } else {
@@ -182,7 +184,7 @@ fn segment_velocity_of<const MODEL: u8>(p: V3, a: V3, b: V3, gamma: f64, rc: f64
     let v = crate::vec3::scale(c, mag / cn);
     // On the segment's line (or a degenerate segment): zero by symmetry; inside a cut-off core:
     // zero.
-    if l0 == 0.0 || cn == 0.0 || k == 0.0 {
+    if (l0 == 0.0) | (cn == 0.0) | (k == 0.0) {
         [0.0; 3]
     } else {
         v
@@ -204,14 +206,22 @@ fn segment_velocities(p: V3, s: &SegmentSet, model: CoreModel, rc: f64, out: &mu
     }
 }
 
+/// A plain lane loop into one array per component: `std::array::from_fn` here was not
+/// inlined into the multiversioned caller, so the lanes ran in a baseline (SSE2, partly
+/// scalar) function that took a fifth of a goland-gust run.
 #[inline(always)]
+#[allow(clippy::needless_range_loop)]
 fn segment_velocities_of<const MODEL: u8>(p: V3, s: &SegmentSet, rc: f64, out: &mut [V3]) {
     for (c, o) in s.chunks.iter().zip(out.chunks_mut(LANES)) {
-        let v: [V3; LANES] = std::array::from_fn(|l| {
+        let mut v = [[0.0; LANES]; 3];
+        for l in 0..LANES {
             let (a, b) = ([c.xa[l], c.ya[l], c.za[l]], [c.xb[l], c.yb[l], c.zb[l]]);
-            segment_velocity_of::<MODEL>(p, a, b, c.g[l], rc)
-        });
-        o.copy_from_slice(&v[..o.len()]);
+            let w = segment_velocity_of::<MODEL>(p, a, b, c.g[l], rc);
+            (v[0][l], v[1][l], v[2][l]) = (w[0], w[1], w[2]);
+        }
+        for (l, ol) in o.iter_mut().enumerate() {
+            *ol = [v[0][l], v[1][l], v[2][l]];
+        }
     }
 }
 
