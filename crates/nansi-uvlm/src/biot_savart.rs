@@ -157,9 +157,7 @@ const fn model_of<const MODEL: u8>() -> CoreModel {
     }
 }
 
-/// [`segment_velocity`] for one core model, without early returns (the degenerate cases
-/// select zero at the end, the two forms of `cosθ1 − cosθ2` are a select), so that
-/// [`segment_velocities`] vectorises it lane by lane with the same results.
+/// [`segment_velocity`] for one core model.
 #[inline(always)]
 fn segment_velocity_of<const MODEL: u8>(p: V3, a: V3, b: V3, gamma: f64, rc: f64) -> V3 {
     let r0 = crate::vec3::sub(b, a);
@@ -191,33 +189,46 @@ fn segment_velocity_of<const MODEL: u8>(p: V3, a: V3, b: V3, gamma: f64, rc: f64
     }
 }
 
-/// [`segment_velocity`] at `p` of every segment of `s`, one per entry of `out` (`s.len()` of
-/// them), bit for bit (the same operations, lane by lane over each chunk).
+/// The velocity \[m/s\] at `p` of every segment of `s`, one per entry of `out` (`s.len()` of
+/// them), in [`pair_factor`]'s form (one division and two square roots per segment; the
+/// textbook form of [`segment_velocity`] takes six and four). Exactly antisymmetric: reversing
+/// a segment swaps `r1` and `r2`, which negates `r1 × r2` and leaves the factor's bits alone.
 #[multiversion(targets(
     "x86_64+avx512f+avx512vl+avx512dq+avx2+fma+avx",
     "x86_64+avx2+fma+avx",
     "aarch64+neon"
 ))]
 fn segment_velocities(p: V3, s: &SegmentSet, model: CoreModel, rc: f64, out: &mut [V3]) {
+    let rc2 = rc * rc;
     match model {
-        CoreModel::MookCutoff => segment_velocities_of::<0>(p, s, rc, out),
-        CoreModel::LambOseen => segment_velocities_of::<1>(p, s, rc, out),
-        CoreModel::Vatistas2 => segment_velocities_of::<2>(p, s, rc, out),
+        CoreModel::MookCutoff => segment_velocities_of::<0>(p, s, rc2, out),
+        CoreModel::LambOseen => segment_velocities_of::<1>(p, s, rc2, out),
+        CoreModel::Vatistas2 => segment_velocities_of::<2>(p, s, rc2, out),
     }
 }
 
 /// A plain lane loop into one array per component: `std::array::from_fn` here was not
 /// inlined into the multiversioned caller, so the lanes ran in a baseline (SSE2, partly
-/// scalar) function that took a fifth of a goland-gust run.
+/// scalar) function.
 #[inline(always)]
 #[allow(clippy::needless_range_loop)]
-fn segment_velocities_of<const MODEL: u8>(p: V3, s: &SegmentSet, rc: f64, out: &mut [V3]) {
+fn segment_velocities_of<const MODEL: u8>(p: V3, s: &SegmentSet, rc2: f64, out: &mut [V3]) {
     for (c, o) in s.chunks.iter().zip(out.chunks_mut(LANES)) {
         let mut v = [[0.0; LANES]; 3];
         for l in 0..LANES {
-            let (a, b) = ([c.xa[l], c.ya[l], c.za[l]], [c.xb[l], c.yb[l], c.zb[l]]);
-            let w = segment_velocity_of::<MODEL>(p, a, b, c.g[l], rc);
-            (v[0][l], v[1][l], v[2][l]) = (w[0], w[1], w[2]);
+            let r1 = [p[0] - c.xa[l], p[1] - c.ya[l], p[2] - c.za[l]];
+            let r2 = [p[0] - c.xb[l], p[1] - c.yb[l], p[2] - c.zb[l]];
+            let r0 = [c.xb[l] - c.xa[l], c.yb[l] - c.ya[l], c.zb[l] - c.za[l]];
+            let (f, cr) = pair_factor::<MODEL>(
+                r1,
+                r2,
+                dot(r1, r1).sqrt(),
+                dot(r2, r2).sqrt(),
+                dot(r0, r0),
+                rc2,
+            );
+            let w = c.g[l] * f * FOUR_PI_INV;
+            (v[0][l], v[1][l], v[2][l]) = (w * cr[0], w * cr[1], w * cr[2]);
         }
         for (l, ol) in o.iter_mut().enumerate() {
             *ol = [v[0][l], v[1][l], v[2][l]];
@@ -228,9 +239,9 @@ fn segment_velocities_of<const MODEL: u8>(p: V3, s: &SegmentSet, rc: f64, out: &
 /// The edges of a structured `rows × cols` lattice of vortex rings (nodes `node(i, j)`,
 /// `i ≤ rows`, `j ≤ cols`), each edge once, shared by the two rings on its sides: half the
 /// segment evaluations of ring by ring, for influence matrices; with `mirror`, each edge with its
-/// image in `y = 0` of opposite circulation. Reversing a segment negates [`segment_velocity`]
-/// exactly, so summing a ring's edges in its own order ([`RingEdges::fold`]) gives the
-/// ring-by-ring sums bit for bit.
+/// image in `y = 0` of opposite circulation. Reversing a segment negates its velocity exactly
+/// ([`segment_velocities`]), so summing a ring's edges in its own order ([`RingEdges::fold`])
+/// gives the ring-by-ring sums bit for bit.
 pub(crate) struct RingLattice {
     cols: usize,
     /// Edges `(i, j) → (i, j+1)` row by row, then `(i, j) → (i+1, j)`.
