@@ -261,9 +261,9 @@ fn mook_cut_off_zeroes_within_rc_of_the_segment_not_of_its_line() {
     }
 }
 
-/// Reversing a segment negates the scalar reference bit for bit (the ring lattices' influence
-/// matrices sum each shared edge in either ring's sense and rely on it), beyond the ends too,
-/// where the reference takes its rationalised form.
+/// Reversing a segment negates the scalar reference bit for bit, as it does the kernels' form
+/// by construction (the ring lattices' influence matrices sum each shared edge in either ring's
+/// sense), beyond the ends too, where the reference takes its rationalised form.
 #[test]
 fn reversed_segment_gives_the_negated_velocity_exactly() {
     let mut rng = Lcg(5);
