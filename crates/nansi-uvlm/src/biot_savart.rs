@@ -115,10 +115,8 @@ impl VortexCore {
 fn core_factor(model: CoreModel, h: f64, rc: f64, r1: V3, r2: V3) -> f64 {
     match model {
         CoreModel::MookCutoff => {
-            // Non-short-circuit, so that lane loops over it stay branch-free.
-            let cut = (h <= rc) & (dot(r1, r2) < 0.0)
-                | (dot(r1, r1) <= rc * rc)
-                | (dot(r2, r2) <= rc * rc);
+            let cut =
+                (h <= rc && dot(r1, r2) < 0.0) || dot(r1, r1) <= rc * rc || dot(r2, r2) <= rc * rc;
             if cut {
                 0.0
             } else {
@@ -182,7 +180,7 @@ fn segment_velocity_of<const MODEL: u8>(p: V3, a: V3, b: V3, gamma: f64, rc: f64
     let v = crate::vec3::scale(c, mag / cn);
     // On the segment's line (or a degenerate segment): zero by symmetry; inside a cut-off core:
     // zero.
-    if (l0 == 0.0) | (cn == 0.0) | (k == 0.0) {
+    if l0 == 0.0 || cn == 0.0 || k == 0.0 {
         [0.0; 3]
     } else {
         v
@@ -216,17 +214,7 @@ fn segment_velocities_of<const MODEL: u8>(p: V3, s: &SegmentSet, rc2: f64, out: 
     for (c, o) in s.chunks.iter().zip(out.chunks_mut(LANES)) {
         let mut v = [[0.0; LANES]; 3];
         for l in 0..LANES {
-            let r1 = [p[0] - c.xa[l], p[1] - c.ya[l], p[2] - c.za[l]];
-            let r2 = [p[0] - c.xb[l], p[1] - c.yb[l], p[2] - c.zb[l]];
-            let r0 = [c.xb[l] - c.xa[l], c.yb[l] - c.ya[l], c.zb[l] - c.za[l]];
-            let (f, cr) = pair_factor::<MODEL>(
-                r1,
-                r2,
-                dot(r1, r1).sqrt(),
-                dot(r2, r2).sqrt(),
-                dot(r0, r0),
-                rc2,
-            );
+            let (f, cr) = lane_factor::<MODEL>(c, l, p, rc2);
             let w = c.g[l] * f * FOUR_PI_INV;
             (v[0][l], v[1][l], v[2][l]) = (w * cr[0], w * cr[1], w * cr[2]);
         }
@@ -578,19 +566,25 @@ pub(crate) fn pair_factor<const MODEL: u8>(
 #[allow(clippy::needless_range_loop)]
 fn chunk_velocity<const MODEL: u8>(c: &Chunk, p: V3, rc2: f64, acc: &mut [[f64; LANES]; 3]) {
     for l in 0..LANES {
-        let r1 = [p[0] - c.xa[l], p[1] - c.ya[l], p[2] - c.za[l]];
-        let r2 = [p[0] - c.xb[l], p[1] - c.yb[l], p[2] - c.zb[l]];
-        let r0 = [c.xb[l] - c.xa[l], c.yb[l] - c.ya[l], c.zb[l] - c.za[l]];
-        let (f, cr) = pair_factor::<MODEL>(
-            r1,
-            r2,
-            dot(r1, r1).sqrt(),
-            dot(r2, r2).sqrt(),
-            dot(r0, r0),
-            rc2,
-        );
+        let (f, cr) = lane_factor::<MODEL>(c, l, p, rc2);
         add_lane(acc, l, c.g[l] * f, cr);
     }
+}
+
+/// [`pair_factor`] of lane `l` of chunk `c` for the target `p`.
+#[inline(always)]
+fn lane_factor<const MODEL: u8>(c: &Chunk, l: usize, p: V3, rc2: f64) -> (f64, V3) {
+    let r1 = [p[0] - c.xa[l], p[1] - c.ya[l], p[2] - c.za[l]];
+    let r2 = [p[0] - c.xb[l], p[1] - c.yb[l], p[2] - c.zb[l]];
+    let r0 = [c.xb[l] - c.xa[l], c.yb[l] - c.ya[l], c.zb[l] - c.za[l]];
+    pair_factor::<MODEL>(
+        r1,
+        r2,
+        dot(r1, r1).sqrt(),
+        dot(r2, r2).sqrt(),
+        dot(r0, r0),
+        rc2,
+    )
 }
 
 #[inline(always)]
