@@ -19,6 +19,14 @@
 //! formula of both kernels, and of the tree code's near field, is one inlined function
 //! (`pair_factor`); the tests check the kernels against the reference to 1e-12 relative.
 //!
+//! Most target–edge pairs of a wake are far from the cut-off's cases. The lattice kernel keeps
+//! for each node row the bounds of its nodes and its longest edge (`Band`); a target farther
+//! from them than that edge and the core radius takes those edges on a short path without the
+//! cut-off's selects (ten of about thirty operations), which gives the same bits. The tree
+//! code's near field does the same per leaf. On CPUs with FMA the lattice kernel and the near
+//! field fuse their multiply-adds (`mul_add`), the general kernel does not (the influence
+//! matrices need its exact antisymmetry).
+//!
 //! On a CPU with AVX-512F the ring-lattice kernel and the tree code's near field run instead
 //! as explicit AVX-512 code (`avx512`, Mook and Vatistas cores; its own copy of the edge
 //! formula, written with masks), vectorised over targets with node distances from a refined
@@ -27,7 +35,7 @@
 
 use crate::error::{finite, positive, Result};
 use crate::vec3::{cross, dot, norm, V3};
-use multiversion::multiversion;
+use multiversion::{multiversion, target::target_cfg_f};
 use rayon::prelude::*;
 
 #[cfg(target_arch = "x86_64")]
@@ -505,17 +513,34 @@ impl SegmentSet {
 }
 
 /// Biot–Savart factor `f` of one segment for a target at `r1 = p − a`, `r2 = p − b` with
-/// `n1 = |r1|`, `n2 = |r2|`, `r0sq = |b − a|²`: the velocity is `Γ/(4π) f (r1 × r2)`; also
-/// returns `r1 × r2`. `MODEL` selects the core (0 Mook, 1 Lamb–Oseen, 2 Vatistas).
+/// `n1`, `n2` their lengths as [`node_distance`] gives them, `r0sq = |b − a|²`: the velocity is
+/// `Γ/(4π) f (r1 × r2)`; also returns `r1 × r2`. `MODEL` selects the core (0 Mook, 1
+/// Lamb–Oseen, 2 Vatistas); `FUSED`, fused multiply-adds (see [`mul_add`]). The cross
+/// product is fused only where `FUSED_CROSS` too: fused, it is no longer exactly antisymmetric
+/// in `r1`, `r2`, and that of a degenerate segment leaves a rounding residue instead of zero
+/// (callers that fuse it give such segments zero circulation, as [`RingGrid`] does).
 ///
 /// Uses `f = (n1 + n2) / (n1 n2 (n1 n2 + r1·r2))`: no division besides one (the textbook form
 /// needs three). Where `r1·r2 < 0` (target abreast of the segment) `n1 n2 + r1·r2` loses
 /// digits, so it is replaced there by the exact identity
 /// `n1 n2 + r1·r2 = |r1 × r2|² / (n1 n2 − r1·r2)`. The smooth cores multiply by `K(h)` with
 /// `h² = |r1 × r2|² / r0sq`, folded into the same division, which also makes the value finite
-/// on the segment. Branch-free (selects), so loops over it vectorise.
+/// on the segment. Mook's cut-off is zero abreast within `rc` of the line and in the end
+/// balls, where a node distance is zero. Branch-free (selects), so loops over it vectorise:
+/// the masks are combined with `&` and `|`, as short-circuit `&&` and `||` here kept LLVM
+/// from vectorising the lattice kernel's lane loop fully on AVX2 (a quarter slower).
+///
+/// `CLEAR` (Mook only): the caller knows that the target is farther from the segment than
+/// its length and than `rc` (see [`Band`]). Then it is not abreast (`r1·r2 > 0`: the segment
+/// subtends less than `2 atan(1/2)`) nor within `rc`, every select above takes its common
+/// side, and leaving them out gives the same bits.
 #[inline(always)]
-pub(crate) fn pair_factor<const MODEL: u8>(
+pub(crate) fn pair_factor<
+    const MODEL: u8,
+    const FUSED: bool,
+    const FUSED_CROSS: bool,
+    const CLEAR: bool,
+>(
     r1: V3,
     r2: V3,
     n1: f64,
@@ -523,13 +548,23 @@ pub(crate) fn pair_factor<const MODEL: u8>(
     r0sq: f64,
     rc2: f64,
 ) -> (f64, V3) {
-    let cx = r1[1] * r2[2] - r1[2] * r2[1];
-    let cy = r1[2] * r2[0] - r1[0] * r2[2];
-    let cz = r1[0] * r2[1] - r1[1] * r2[0];
-    let cross2 = cx * cx + cy * cy + cz * cz;
-    let d12 = r1[0] * r2[0] + r1[1] * r2[1] + r1[2] * r2[2];
+    let minus = |a: f64, b: f64, c: f64| {
+        if FUSED && FUSED_CROSS {
+            a.mul_add(b, -c)
+        } else {
+            a * b - c
+        }
+    };
+    let cx = minus(r1[1], r2[2], r1[2] * r2[1]);
+    let cy = minus(r1[2], r2[0], r1[0] * r2[2]);
+    let cz = minus(r1[0], r2[1], r1[1] * r2[0]);
+    let d12 = mul_add::<FUSED>(r1[0], r2[0], mul_add::<FUSED>(r1[1], r2[1], r1[2] * r2[2]));
     let n12 = n1 * n2;
     let sum = n1 + n2;
+    if MODEL == 0 && CLEAR {
+        return (sum / (n12 * (n12 + d12)), [cx, cy, cz]);
+    }
+    let cross2 = mul_add::<FUSED>(cx, cx, mul_add::<FUSED>(cy, cy, cz * cz));
     let abreast = d12 < 0.0;
     // Smooth cores: K = cross2 Q' / D' (Lamb–Oseen: Q' = beta q(x), q = (1 - e^-x)/x,
     // D' = rc^2 r0sq; Vatistas: Q' = 1, D' = sqrt(rc^4 r0sq^2 + cross2^2)); abreast, the
@@ -554,10 +589,32 @@ pub(crate) fn pair_factor<const MODEL: u8>(
         (_, false) => (sum * cross2 * qn, n12 * (n12 + d12) * qd),
     };
     let inside = match MODEL {
-        0 => (abreast && cross2 <= rc2 * r0sq) || n1 * n1 <= rc2 || n2 * n2 <= rc2,
-        _ => r0sq == 0.0 || n12 == 0.0,
+        0 => (abreast & (cross2 <= rc2 * r0sq)) | (n12 == 0.0),
+        _ => (r0sq == 0.0) | (n12 == 0.0),
     };
     (if inside { 0.0 } else { num / den }, [cx, cy, cz])
+}
+
+/// Distance \[m\] from a target to a segment end, from its square `s2` \[m²\], as
+/// [`pair_factor`] takes it: for Mook's cut-off (`MODEL` 0) zero within the core radius
+/// (`s2 <= rc2`), which puts the target in that end's ball.
+#[inline(always)]
+pub(crate) fn node_distance<const MODEL: u8>(s2: f64, rc2: f64) -> f64 {
+    if MODEL == 0 && s2 <= rc2 {
+        0.0
+    } else {
+        s2.sqrt()
+    }
+}
+
+/// `a b + c`, fused where `FUSED` (a CPU with FMA), else rounded twice.
+#[inline(always)]
+pub(crate) fn mul_add<const FUSED: bool>(a: f64, b: f64, c: f64) -> f64 {
+    if FUSED {
+        a.mul_add(b, c)
+    } else {
+        a * b + c
+    }
 }
 
 /// Contribution of one chunk to the velocity at `p`, lane by lane. The explicit lane index
@@ -567,7 +624,7 @@ pub(crate) fn pair_factor<const MODEL: u8>(
 fn chunk_velocity<const MODEL: u8>(c: &Chunk, p: V3, rc2: f64, acc: &mut [[f64; LANES]; 3]) {
     for l in 0..LANES {
         let (f, cr) = lane_factor::<MODEL>(c, l, p, rc2);
-        add_lane(acc, l, c.g[l] * f, cr);
+        add_lane::<false>(acc, l, c.g[l] * f, cr);
     }
 }
 
@@ -577,11 +634,12 @@ fn lane_factor<const MODEL: u8>(c: &Chunk, l: usize, p: V3, rc2: f64) -> (f64, V
     let r1 = [p[0] - c.xa[l], p[1] - c.ya[l], p[2] - c.za[l]];
     let r2 = [p[0] - c.xb[l], p[1] - c.yb[l], p[2] - c.zb[l]];
     let r0 = [c.xb[l] - c.xa[l], c.yb[l] - c.ya[l], c.zb[l] - c.za[l]];
-    pair_factor::<MODEL>(
+    // Unfused: the influence matrices need the exact antisymmetry.
+    pair_factor::<MODEL, false, false, false>(
         r1,
         r2,
-        dot(r1, r1).sqrt(),
-        dot(r2, r2).sqrt(),
+        node_distance::<MODEL>(dot(r1, r1), rc2),
+        node_distance::<MODEL>(dot(r2, r2), rc2),
         dot(r0, r0),
         rc2,
     )
@@ -679,6 +737,39 @@ pub struct RingGrid {
     g_chord: Vec<f64>,
     l2_span: Vec<f64>,
     l2_chord: Vec<f64>,
+    /// Per node row `i`: the bounds of the nodes of rows `i − 1` and `i`, which hold the
+    /// spanwise edges of row `i` and the chordwise ones that end on it.
+    bands: Vec<Band>,
+}
+
+/// Axis-aligned bounds \[m\] of a band of lattice nodes and the squared length \[m²\] of the
+/// longest edge in it. A target farther from the bounds than that length and than the core
+/// radius is farther than both from every edge of the band, so [`pair_factor`]'s `CLEAR`
+/// applies to them all.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Band {
+    lo: V3,
+    hi: V3,
+    l2_max: f64,
+}
+
+/// Margin on the squared reach of [`Band::is_clear`] (and the tree's leaves), far above the
+/// rounding of the distances it compares with the kernels' own, so that a target called clear
+/// is clear for the cut-off's tests too.
+pub(crate) const CLEAR_SLACK: f64 = 1.0 + 1e-9;
+
+impl Band {
+    /// Whether `p` is clear of every edge of the band for the core radius `sqrt(rc2)`.
+    #[inline(always)]
+    fn is_clear(&self, p: V3, rc2: f64) -> bool {
+        let mut d2 = 0.0;
+        for ((lo, hi), x) in self.lo.iter().zip(&self.hi).zip(p) {
+            let gap = (lo - x).max(x - hi).max(0.0);
+            d2 += gap * gap;
+        }
+        // A NaN target compares false and takes the general path.
+        d2 > self.l2_max.max(rc2) * CLEAR_SLACK
+    }
 }
 
 impl RingGrid {
@@ -749,19 +840,53 @@ impl RingGrid {
                     .push(dot(crate::vec3::sub(b, a), crate::vec3::sub(b, a)));
             }
         }
+        // A degenerate edge (a collapsed tip) induces nothing; with zero circulation the
+        // kernels need no test for it (a fused cross product leaves a residue there).
+        for (g, l2) in s
+            .g_span
+            .iter_mut()
+            .zip(&s.l2_span)
+            .chain(s.g_chord.iter_mut().zip(&s.l2_chord))
+        {
+            if *l2 == 0.0 {
+                *g = 0.0;
+            }
+        }
+        s.bands = (0..=rows).map(|i| s.band(i)).collect();
         s
+    }
+
+    /// [`Band`] of node row `i` (with row `i − 1` if any).
+    fn band(&self, i: usize) -> Band {
+        let c1 = self.cols + 1;
+        let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        for k in i.saturating_sub(1) * c1..(i + 1) * c1 {
+            for (d, v) in [self.x[k], self.y[k], self.z[k]].into_iter().enumerate() {
+                lo[d] = lo[d].min(v);
+                hi[d] = hi[d].max(v);
+            }
+        }
+        let span = &self.l2_span[i * self.cols..(i + 1) * self.cols];
+        let chord = match i {
+            0 => &[][..],
+            _ => &self.l2_chord[(i - 1) * c1..i * c1],
+        };
+        let l2_max = span.iter().chain(chord).fold(0.0, |m: f64, l| m.max(*l));
+        Band { lo, hi, l2_max }
     }
 
     /// Mirror image about y = 0 (nodes mirrored, circulations reversed; see
     /// [`SegmentSet::push_mirror_images`]).
     pub fn mirrored(&self) -> Self {
         let neg = |v: &[f64]| v.iter().map(|g| -g).collect();
-        Self {
+        let mut m = Self {
             y: neg(&self.y),
             g_span: neg(&self.g_span),
             g_chord: neg(&self.g_chord),
             ..self.clone()
-        }
+        };
+        m.bands = (0..=m.rows).map(|i| m.band(i)).collect();
+        m
     }
 
     /// Whether `other` is this grid bit for bit (sizes, nodes, circulations).
@@ -838,11 +963,37 @@ struct NodeScratch {
     n: Vec<f64>,
 }
 
+impl NodeScratch {
+    /// `p − X` and the [`node_distance`] for every node `X` of `grid`.
+    #[inline(always)]
+    fn reach<const MODEL: u8, const FUSED: bool>(&mut self, grid: &RingGrid, p: V3, rc2: f64) {
+        let nn = grid.node_count();
+        self.rx.resize(nn, 0.0);
+        self.ry.resize(nn, 0.0);
+        self.rz.resize(nn, 0.0);
+        self.n.resize(nn, 0.0);
+        let nodes = grid.x.iter().zip(&grid.y).zip(&grid.z);
+        let scratch = self
+            .rx
+            .iter_mut()
+            .zip(self.ry.iter_mut())
+            .zip(self.rz.iter_mut())
+            .zip(self.n.iter_mut());
+        for ((((rx, ry), rz), n), ((x, y), z)) in scratch.zip(nodes) {
+            let (dx, dy, dz) = (p[0] - x, p[1] - y, p[2] - z);
+            (*rx, *ry, *rz) = (dx, dy, dz);
+            let s2 = mul_add::<FUSED>(dx, dx, mul_add::<FUSED>(dy, dy, dz * dz));
+            *n = node_distance::<MODEL>(s2, rc2);
+        }
+    }
+}
+
 /// Adds the velocity of the edges `a[k] → b[k]` (node indices `a0 + k`, `b0 + k`, k < len)
-/// with circulations `g` and squared lengths `l2` to the lane accumulators.
+/// with circulations `g` and squared lengths `l2` to the lane accumulators; `FUSED` and
+/// `CLEAR` as for [`pair_factor`] (whose cross product is fused here).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn edge_run<const MODEL: u8>(
+fn edge_run<const MODEL: u8, const FUSED: bool, const CLEAR: bool>(
     s: &NodeScratch,
     a0: usize,
     b0: usize,
@@ -875,7 +1026,7 @@ fn edge_run<const MODEL: u8>(
         let (xb, yb, zb, nb) = (lanes(bx, k), lanes(by, k), lanes(bz, k), lanes(bn, k));
         let (gk, lk) = (lanes(g, k), lanes(l2, k));
         for l in 0..LANES {
-            let (f, c) = pair_factor::<MODEL>(
+            let (f, c) = pair_factor::<MODEL, FUSED, true, CLEAR>(
                 [xa[l], ya[l], za[l]],
                 [xb[l], yb[l], zb[l]],
                 na[l],
@@ -883,12 +1034,12 @@ fn edge_run<const MODEL: u8>(
                 lk[l],
                 rc2,
             );
-            add_lane(acc, l, gk[l] * f, c);
+            add_lane::<FUSED>(acc, l, gk[l] * f, c);
         }
         k += LANES;
     }
     for (l, q) in (k..len).enumerate() {
-        let (f, c) = pair_factor::<MODEL>(
+        let (f, c) = pair_factor::<MODEL, FUSED, true, CLEAR>(
             [ax[q], ay[q], az[q]],
             [bx[q], by[q], bz[q]],
             an[q],
@@ -896,21 +1047,24 @@ fn edge_run<const MODEL: u8>(
             l2[q],
             rc2,
         );
-        add_lane(acc, l, g[q] * f, c);
+        add_lane::<FUSED>(acc, l, g[q] * f, c);
     }
 }
 
 /// `acc[·][l] += w c`: one lane of the accumulator, in the fixed order that keeps the sum
 /// reproducible.
 #[inline(always)]
-fn add_lane(acc: &mut [[f64; LANES]; 3], l: usize, w: f64, c: V3) {
-    acc[0][l] += w * c[0];
-    acc[1][l] += w * c[1];
-    acc[2][l] += w * c[2];
+fn add_lane<const FUSED: bool>(acc: &mut [[f64; LANES]; 3], l: usize, w: f64, c: V3) {
+    for d in 0..3 {
+        acc[d][l] = mul_add::<FUSED>(w, c[d], acc[d][l]);
+    }
 }
 
+/// The velocity at `p` of the lattices `grids` (without 1/4π reduction: see [`reduce`]). Row by
+/// row: the spanwise edges of node row `i` and the chordwise ones that end on it, on
+/// [`pair_factor`]'s `CLEAR` path where `p` is clear of the row's [`Band`] (Mook's cut-off).
 #[inline(always)]
-fn grid_point_velocity<const MODEL: u8>(
+fn grid_point_velocity<const MODEL: u8, const FUSED: bool>(
     grids: &[&RingGrid],
     p: V3,
     rc2: f64,
@@ -918,50 +1072,47 @@ fn grid_point_velocity<const MODEL: u8>(
 ) -> V3 {
     let mut acc = [[0.0; LANES]; 3];
     for grid in grids {
-        let nn = grid.node_count();
-        s.rx.resize(nn, 0.0);
-        s.ry.resize(nn, 0.0);
-        s.rz.resize(nn, 0.0);
-        s.n.resize(nn, 0.0);
-        let nodes = grid.x.iter().zip(&grid.y).zip(&grid.z);
-        let scratch =
-            s.rx.iter_mut()
-                .zip(s.ry.iter_mut())
-                .zip(s.rz.iter_mut())
-                .zip(s.n.iter_mut());
-        for ((((rx, ry), rz), n), ((x, y), z)) in scratch.zip(nodes) {
-            let (dx, dy, dz) = (p[0] - x, p[1] - y, p[2] - z);
-            *rx = dx;
-            *ry = dy;
-            *rz = dz;
-            *n = (dx * dx + dy * dy + dz * dz).sqrt();
+        if grid.node_count() == 0 {
+            continue;
         }
-        let (c, c1) = (grid.cols, grid.cols + 1);
-        for i in 0..=grid.rows {
-            let r = i * c..(i + 1) * c;
-            edge_run::<MODEL>(
-                s,
-                i * c1,
-                i * c1 + 1,
-                &grid.g_span[r.clone()],
-                &grid.l2_span[r],
-                rc2,
-                &mut acc,
-            );
+        s.reach::<MODEL, FUSED>(grid, p, rc2);
+        if MODEL != 0 {
+            grid_rows::<MODEL, FUSED, false>(grid, 0..grid.rows + 1, s, rc2, &mut acc);
+            continue;
         }
-        // Chordwise edges of all rows at once: node (i, j) to (i + 1, j) is index k to k + c1.
-        let m = grid.rows * c1;
-        edge_run::<MODEL>(
-            s,
-            0,
-            c1,
-            &grid.g_chord[..m],
-            &grid.l2_chord[..m],
-            rc2,
-            &mut acc,
-        );
+        // Row by row for the cut-off, each row on the clear path if it can (runs of rows
+        // instead, to join their chordwise edges into one slice, measured slower).
+        for (i, band) in grid.bands.iter().enumerate() {
+            if band.is_clear(p, rc2) {
+                grid_rows::<MODEL, FUSED, true>(grid, i..i + 1, s, rc2, &mut acc);
+            } else {
+                grid_rows::<MODEL, FUSED, false>(grid, i..i + 1, s, rc2, &mut acc);
+            }
+        }
     }
     reduce(&acc)
+}
+
+/// The spanwise edges of the node rows `rows` of `grid` and the chordwise edges that end on
+/// them, from the target's node distances `s`.
+#[inline(always)]
+fn grid_rows<const MODEL: u8, const FUSED: bool, const CLEAR: bool>(
+    grid: &RingGrid,
+    rows: std::ops::Range<usize>,
+    s: &NodeScratch,
+    rc2: f64,
+    acc: &mut [[f64; LANES]; 3],
+) {
+    let (c, c1) = (grid.cols, grid.cols + 1);
+    for i in rows.clone() {
+        let span = i * c..(i + 1) * c;
+        let (g, l2) = (&grid.g_span[span.clone()], &grid.l2_span[span]);
+        edge_run::<MODEL, FUSED, CLEAR>(s, i * c1, i * c1 + 1, g, l2, rc2, acc);
+    }
+    // Chordwise edge k joins node k to node k + c1.
+    let chord = rows.start.max(1).saturating_sub(1) * c1..rows.end.saturating_sub(1) * c1;
+    let (g, l2) = (&grid.g_chord[chord.clone()], &grid.l2_chord[chord.clone()]);
+    edge_run::<MODEL, FUSED, CLEAR>(s, chord.start, chord.start + c1, g, l2, rc2, acc);
 }
 
 #[multiversion(targets(
@@ -970,12 +1121,13 @@ fn grid_point_velocity<const MODEL: u8>(
     "aarch64+neon"
 ))]
 fn add_grid_block(grids: &[&RingGrid], model: CoreModel, rc2: f64, targets: &[V3], out: &mut [V3]) {
+    const FUSED: bool = target_cfg_f!(any(target_feature = "fma", target_arch = "aarch64"));
     let mut s = NodeScratch::default();
     for (p, o) in targets.iter().zip(out.iter_mut()) {
         let v = match model {
-            CoreModel::MookCutoff => grid_point_velocity::<0>(grids, *p, rc2, &mut s),
-            CoreModel::LambOseen => grid_point_velocity::<1>(grids, *p, rc2, &mut s),
-            CoreModel::Vatistas2 => grid_point_velocity::<2>(grids, *p, rc2, &mut s),
+            CoreModel::MookCutoff => grid_point_velocity::<0, FUSED>(grids, *p, rc2, &mut s),
+            CoreModel::LambOseen => grid_point_velocity::<1, FUSED>(grids, *p, rc2, &mut s),
+            CoreModel::Vatistas2 => grid_point_velocity::<2, FUSED>(grids, *p, rc2, &mut s),
         };
         o[0] += v[0];
         o[1] += v[1];
@@ -1036,6 +1188,78 @@ fn grid_velocities(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The portable lattice kernel takes the cut-off's short (`CLEAR`) path for the rows a
+    /// target is clear of; there it must give the general path's bits, with and without fused
+    /// multiply-adds, so that the choice changes no result. Targets at 1.01 and 0.99 edge
+    /// lengths from the lattice, beside it, on its extension and a few chords off; the lattice
+    /// is warped and has a collapsed tip edge.
+    #[test]
+    fn the_clear_path_gives_the_general_paths_bits() {
+        let (rows, cols) = (12, 6);
+        let node = |i: usize, j: usize| {
+            let j = if i == rows && j == cols { cols - 1 } else { j };
+            let (x, y) = (0.3 * i as f64, 0.5 * j as f64);
+            [x, y + 0.02 * x * x, 0.1 * (0.7 * x + 0.3 * y).sin()]
+        };
+        let grid = RingGrid::new(rows, cols, node, |i, j| 1.0 + 0.1 * (i * j) as f64, false);
+        let targets = [
+            [-0.505, 1.2, 0.0],
+            [-0.495, 1.2, 0.0],
+            [1.7, 1.1, 0.62],
+            [1.7, -0.51, 0.1],
+            [4.0, 1.5, 2.0],
+            [9.0, 1.0, 0.3],
+            [1.5, 3.51, -0.2],
+        ];
+        let rc2 = 1e-4;
+        let mut clear_rows = 0;
+        for p in targets {
+            for i in 0..=rows {
+                if !grid.bands[i].is_clear(p, rc2) {
+                    continue;
+                }
+                clear_rows += 1;
+                let mut s = NodeScratch::default();
+                let run = |clear: bool, fused: bool, s: &mut NodeScratch| {
+                    let mut acc = [[0.0; LANES]; 3];
+                    let r = i..i + 1;
+                    match (clear, fused) {
+                        (true, true) => {
+                            s.reach::<0, true>(&grid, p, rc2);
+                            grid_rows::<0, true, true>(&grid, r, s, rc2, &mut acc)
+                        }
+                        (false, true) => {
+                            s.reach::<0, true>(&grid, p, rc2);
+                            grid_rows::<0, true, false>(&grid, r, s, rc2, &mut acc)
+                        }
+                        (true, false) => {
+                            s.reach::<0, false>(&grid, p, rc2);
+                            grid_rows::<0, false, true>(&grid, r, s, rc2, &mut acc)
+                        }
+                        (false, false) => {
+                            s.reach::<0, false>(&grid, p, rc2);
+                            grid_rows::<0, false, false>(&grid, r, s, rc2, &mut acc)
+                        }
+                    }
+                    acc
+                };
+                for fused in [false, true] {
+                    let (short, general) = (run(true, fused, &mut s), run(false, fused, &mut s));
+                    let bits = |a: &[[f64; LANES]; 3]| a.map(|c| c.map(f64::to_bits));
+                    assert_eq!(
+                        bits(&short),
+                        bits(&general),
+                        "{p:?}, row {i}, fused {fused}"
+                    );
+                    assert!(short.iter().flatten().any(|v| *v != 0.0));
+                }
+            }
+        }
+        // Most rows of these targets are clear, the ones at 0.99 edge lengths are not.
+        assert!(clear_rows > 60, "{clear_rows} clear rows");
+        assert!(!grid.bands[0].is_clear(targets[1], rc2));
+    }
 
     /// Both ring-lattice kernels against the scalar reference, at targets where the formula
     /// is delicate: on nodes, on edges and their extensions, inside and just outside the core,

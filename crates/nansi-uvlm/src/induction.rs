@@ -34,7 +34,10 @@
 //! deterministic). Blocks of targets run in parallel on rayon, each with its own fixed traversal
 //! order, so results are identical for any thread count.
 
-use crate::biot_savart::{add_grid_velocities, pair_factor, CoreModel, RingGrid, LANES};
+use crate::biot_savart::{
+    add_grid_velocities, mul_add, node_distance, pair_factor, CoreModel, RingGrid, CLEAR_SLACK,
+    LANES,
+};
 use crate::error::{positive, Result};
 use crate::vec3::{dot, sub, V3};
 use multiversion::{
@@ -573,16 +576,6 @@ fn sym2_multiplicity(k: usize) -> f64 {
     }
 }
 
-/// `a b + c`, fused where `FUSED` (a CPU with FMA), else rounded twice.
-#[inline(always)]
-fn mul_add<const FUSED: bool>(a: f64, b: f64, c: f64) -> f64 {
-    if FUSED {
-        a.mul_add(b, c)
-    } else {
-        a * b + c
-    }
-}
-
 /// The symmetric 2-tensor monomials of `r` times `w`, in the order of [`SYM2_COMPONENTS`].
 #[inline(always)]
 fn sym2_monomials([x, y, z]: V3, w: f64) -> [f64; 6] {
@@ -1088,16 +1081,14 @@ fn add_block(
             stack.push(r);
             stack.push(l);
         } else if !(wide && wide_leaf(tree, node, lanes, (model, rc2), scratch, &mut near)) {
+            let args = (tree, node, lanes, rc2);
             match model {
-                CoreModel::MookCutoff => {
-                    leaf_velocity::<0>(tree, node, lanes, rc2, scratch, &mut near)
+                CoreModel::MookCutoff if leaf_is_clear(tree, node, lanes, rc2) => {
+                    leaf_velocity::<0, FUSED, true>(args, scratch, &mut near)
                 }
-                CoreModel::LambOseen => {
-                    leaf_velocity::<1>(tree, node, lanes, rc2, scratch, &mut near)
-                }
-                CoreModel::Vatistas2 => {
-                    leaf_velocity::<2>(tree, node, lanes, rc2, scratch, &mut near)
-                }
+                CoreModel::MookCutoff => leaf_velocity::<0, FUSED, false>(args, scratch, &mut near),
+                CoreModel::LambOseen => leaf_velocity::<1, FUSED, false>(args, scratch, &mut near),
+                CoreModel::Vatistas2 => leaf_velocity::<2, FUSED, false>(args, scratch, &mut near),
             }
         }
     }
@@ -1174,16 +1165,26 @@ impl BlockScratch {
     }
 }
 
+/// Whether every target of the block `t` is farther from every segment of `leaf` than the
+/// leaf's longest segment and than the core radius `sqrt(rc2)` (the gap between their
+/// spheres, less its rounding), so that [`pair_factor`]'s `CLEAR` path applies.
+fn leaf_is_clear(tree: &SourceTree, leaf: &Node, t: &BlockLanes, rc2: f64) -> bool {
+    let d = sub(leaf.centre, t.centre);
+    let (dist, radii) = (dot(d, d).sqrt(), leaf.radius + t.radius);
+    let gap = dist - radii - 1e-12 * (dist + radii);
+    let l2 = &tree.near.l2[leaf.near_edges.clone()];
+    let reach2 = l2.iter().fold(rc2, |m, l| m.max(*l)) * CLEAR_SLACK;
+    gap > 0.0 && gap * gap > reach2
+}
+
 /// Adds to `acc` (without the factor 1/4π) the velocity that the segments of `leaf` induce at
 /// the block's targets: the distance to each node once, then [`pair_factor`] for every edge,
-/// [`LANES`] targets at a time.
+/// [`LANES`] targets at a time. `FUSED` and `CLEAR` as for [`pair_factor`] (whose cross product is fused here: a leaf's
+/// degenerate edges have zero circulation, as in their [`RingGrid`]).
 #[inline(always)]
 #[allow(clippy::needless_range_loop)]
-fn leaf_velocity<const MODEL: u8>(
-    tree: &SourceTree,
-    leaf: &Node,
-    t: &BlockLanes,
-    rc2: f64,
+fn leaf_velocity<const MODEL: u8, const FUSED: bool, const CLEAR: bool>(
+    (tree, leaf, t, rc2): (&SourceTree, &Node, &BlockLanes, f64),
     s: &mut BlockScratch,
     acc: &mut [[f64; TARGET_LEAF]; 3],
 ) {
@@ -1195,7 +1196,8 @@ fn leaf_velocity<const MODEL: u8>(
             s.rx[k][i] = dx;
             s.ry[k][i] = dy;
             s.rz[k][i] = dz;
-            s.n[k][i] = (dx * dx + dy * dy + dz * dz).sqrt();
+            let s2 = mul_add::<FUSED>(dx, dx, mul_add::<FUSED>(dy, dy, dz * dz));
+            s.n[k][i] = node_distance::<MODEL>(s2, rc2);
         }
     }
     let e = leaf.near_edges.clone();
@@ -1206,7 +1208,7 @@ fn leaf_velocity<const MODEL: u8>(
             let (a, b) = (a as usize, b as usize);
             for l in 0..LANES {
                 let i = c + l;
-                let (w, cr) = pair_factor::<MODEL>(
+                let (w, cr) = pair_factor::<MODEL, FUSED, true, CLEAR>(
                     [s.rx[a][i], s.ry[a][i], s.rz[a][i]],
                     [s.rx[b][i], s.ry[b][i], s.rz[b][i]],
                     s.n[a][i],
@@ -1215,9 +1217,9 @@ fn leaf_velocity<const MODEL: u8>(
                     rc2,
                 );
                 let gw = g * w;
-                sum[0][l] += gw * cr[0];
-                sum[1][l] += gw * cr[1];
-                sum[2][l] += gw * cr[2];
+                for d in 0..3 {
+                    sum[d][l] = mul_add::<FUSED>(gw, cr[d], sum[d][l]);
+                }
             }
         }
         for l in 0..LANES {
@@ -1332,6 +1334,64 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The near field takes the cut-off's short (`CLEAR`) path for a leaf that every target of
+    /// the block is clear of; it must give the general path's bits, with and without fused
+    /// multiply-adds. A leaf of a lattice against 32 targets from 1.01 to 4 of its longest
+    /// edges outside its sphere; `leaf_is_clear` must accept a compact block 1.2 edges from
+    /// it and refuse one at 0.99.
+    #[test]
+    fn near_field_clear_path_gives_the_general_paths_bits() {
+        let grid = sheet(6, 5, 1.0);
+        let tree = SourceTree::new(&[&grid]);
+        let leaf = tree.nodes.iter().find(|n| n.children.is_none()).unwrap();
+        let reach = tree.near.l2[leaf.near_edges.clone()]
+            .iter()
+            .fold(0.0, |m: f64, l| m.max(*l))
+            .sqrt();
+        let block = |gap: f64| {
+            let targets: Vec<V3> = (0..TARGET_LEAF)
+                .map(|k| {
+                    let u = k as f64 / (TARGET_LEAF - 1) as f64;
+                    let dir = [(3.0 * u).cos(), (3.0 * u).sin(), 0.6 - u];
+                    let dir = dir.map(|c| c / dot(dir, dir).sqrt());
+                    let d = leaf.radius + (gap + 3.0 * u) * reach;
+                    [0, 1, 2].map(|c| leaf.centre[c] + d * dir[c])
+                })
+                .collect();
+            BlockLanes::new(&targets)
+        };
+        let rc2 = 1e-6;
+        let lanes = block(1.01);
+        let mut s = BlockScratch::new(leaf.near_nodes.len());
+        let args = (&tree, leaf, &lanes, rc2);
+        for fused in [false, true] {
+            let (mut short, mut general) = ([[0.0; TARGET_LEAF]; 3], [[0.0; TARGET_LEAF]; 3]);
+            if fused {
+                leaf_velocity::<0, true, true>(args, &mut s, &mut short);
+                leaf_velocity::<0, true, false>(args, &mut s, &mut general);
+            } else {
+                leaf_velocity::<0, false, true>(args, &mut s, &mut short);
+                leaf_velocity::<0, false, false>(args, &mut s, &mut general);
+            }
+            let bits = |a: &[[f64; TARGET_LEAF]; 3]| a.map(|c| c.map(f64::to_bits));
+            assert_eq!(bits(&short), bits(&general), "fused {fused}");
+            assert!(short.iter().flatten().all(|v| v.is_finite() && *v != 0.0));
+        }
+        // Compact blocks (spread 0.1 edge) on one side: the decision takes the spheres' gap.
+        let compact = |gap: f64| {
+            let targets: Vec<V3> = (0..TARGET_LEAF)
+                .map(|k| {
+                    let d = leaf.radius + (gap + 0.1 * (k % 2) as f64) * reach;
+                    let side = 0.05 * reach * (k as f64 / TARGET_LEAF as f64 - 0.5);
+                    [leaf.centre[0] + d, leaf.centre[1] + side, leaf.centre[2]]
+                })
+                .collect();
+            BlockLanes::new(&targets)
+        };
+        assert!(leaf_is_clear(&tree, leaf, &compact(1.2), rc2));
+        assert!(!leaf_is_clear(&tree, leaf, &compact(0.99), rc2));
     }
 
     /// A cluster's far field, with and without fused multiply-adds, equals the exact velocity
