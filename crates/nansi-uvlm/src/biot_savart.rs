@@ -767,7 +767,8 @@ impl Band {
             let gap = (lo - x).max(x - hi).max(0.0);
             d2 += gap * gap;
         }
-        // A NaN target compares false and takes the general path.
+        // (`max` drops a NaN coordinate, so a NaN target may be called clear; it gives NaN on
+        // either path.)
         d2 > self.l2_max.max(rc2) * CLEAR_SLACK
     }
 }
@@ -852,8 +853,13 @@ impl RingGrid {
                 *g = 0.0;
             }
         }
-        s.bands = (0..=rows).map(|i| s.band(i)).collect();
-        s
+        s.with_bands()
+    }
+
+    /// This grid with its [`Band`]s computed from its nodes.
+    fn with_bands(mut self) -> Self {
+        self.bands = (0..=self.rows).map(|i| self.band(i)).collect();
+        self
     }
 
     /// [`Band`] of node row `i` (with row `i − 1` if any).
@@ -879,14 +885,13 @@ impl RingGrid {
     /// [`SegmentSet::push_mirror_images`]).
     pub fn mirrored(&self) -> Self {
         let neg = |v: &[f64]| v.iter().map(|g| -g).collect();
-        let mut m = Self {
+        Self {
             y: neg(&self.y),
             g_span: neg(&self.g_span),
             g_chord: neg(&self.g_chord),
             ..self.clone()
-        };
-        m.bands = (0..=m.rows).map(|i| m.band(i)).collect();
-        m
+        }
+        .with_bands()
     }
 
     /// Whether `other` is this grid bit for bit (sizes, nodes, circulations).
@@ -954,7 +959,7 @@ impl RingGrid {
     }
 }
 
-/// Per-target scratch of the grid kernel: `p − X` and `|p − X|` for every node.
+/// Per-target scratch of the grid kernel: `p − X` and its [`node_distance`] for every node.
 #[derive(Default)]
 struct NodeScratch {
     rx: Vec<f64>,
@@ -1060,7 +1065,7 @@ fn add_lane<const FUSED: bool>(acc: &mut [[f64; LANES]; 3], l: usize, w: f64, c:
     }
 }
 
-/// The velocity at `p` of the lattices `grids` (without 1/4π reduction: see [`reduce`]). Row by
+/// The velocity \[m/s\] at `p` of the lattices `grids` (lanes summed by [`reduce`]). Row by
 /// row: the spanwise edges of node row `i` and the chordwise ones that end on it, on
 /// [`pair_factor`]'s `CLEAR` path where `p` is clear of the row's [`Band`] (Mook's cut-off).
 #[inline(always)]
@@ -1110,7 +1115,7 @@ fn grid_rows<const MODEL: u8, const FUSED: bool, const CLEAR: bool>(
         edge_run::<MODEL, FUSED, CLEAR>(s, i * c1, i * c1 + 1, g, l2, rc2, acc);
     }
     // Chordwise edge k joins node k to node k + c1.
-    let chord = rows.start.max(1).saturating_sub(1) * c1..rows.end.saturating_sub(1) * c1;
+    let chord = rows.start.saturating_sub(1) * c1..rows.end.saturating_sub(1) * c1;
     let (g, l2) = (&grid.g_chord[chord.clone()], &grid.l2_chord[chord.clone()]);
     edge_run::<MODEL, FUSED, CLEAR>(s, chord.start, chord.start + c1, g, l2, rc2, acc);
 }
@@ -1189,76 +1194,68 @@ fn grid_velocities(
 mod tests {
     use super::*;
 
-    /// The portable lattice kernel takes the cut-off's short (`CLEAR`) path for the rows a
-    /// target is clear of; there it must give the general path's bits, with and without fused
-    /// multiply-adds, so that the choice changes no result. Targets at 1.01 and 0.99 edge
-    /// lengths from the lattice, beside it, on its extension and a few chords off; the lattice
-    /// is warped and has a collapsed tip edge.
+    /// The portable lattice kernel chooses, row by row, the cut-off's short (`CLEAR`) path for
+    /// the rows a target is clear of. The choice must change no bit: the kernel against every
+    /// row on the general path, with and without fused multiply-adds, for targets all around a
+    /// warped lattice with a collapsed edge (random within an edge or two of it, in the end
+    /// balls, abreast within the core, just past the nodes of each row), with core radii below
+    /// and above the edge lengths (1.2 chordwise, more than twice the spanwise 0.5). A test of
+    /// the bounds that called too much clear (leaving out the core radius, the chordwise edges
+    /// or the row before) fails here.
     #[test]
-    fn the_clear_path_gives_the_general_paths_bits() {
+    fn choosing_the_clear_path_changes_no_bits() {
         let (rows, cols) = (12, 6);
         let node = |i: usize, j: usize| {
             let j = if i == rows && j == cols { cols - 1 } else { j };
-            let (x, y) = (0.3 * i as f64, 0.5 * j as f64);
-            [x, y + 0.02 * x * x, 0.1 * (0.7 * x + 0.3 * y).sin()]
+            let (x, y) = (1.2 * i as f64, 0.5 * j as f64);
+            [x, y + 0.005 * x * x, 0.1 * (0.7 * x + 0.3 * y).sin()]
         };
         let grid = RingGrid::new(rows, cols, node, |i, j| 1.0 + 0.1 * (i * j) as f64, false);
-        let targets = [
-            [-0.505, 1.2, 0.0],
-            [-0.495, 1.2, 0.0],
-            [1.7, 1.1, 0.62],
-            [1.7, -0.51, 0.1],
-            [4.0, 1.5, 2.0],
-            [9.0, 1.0, 0.3],
-            [1.5, 3.51, -0.2],
-        ];
-        let rc2 = 1e-4;
-        let mut clear_rows = 0;
-        for p in targets {
-            for i in 0..=rows {
-                if !grid.bands[i].is_clear(p, rc2) {
-                    continue;
-                }
-                clear_rows += 1;
-                let mut s = NodeScratch::default();
-                let run = |clear: bool, fused: bool, s: &mut NodeScratch| {
-                    let mut acc = [[0.0; LANES]; 3];
-                    let r = i..i + 1;
-                    match (clear, fused) {
-                        (true, true) => {
-                            s.reach::<0, true>(&grid, p, rc2);
-                            grid_rows::<0, true, true>(&grid, r, s, rc2, &mut acc)
-                        }
-                        (false, true) => {
-                            s.reach::<0, true>(&grid, p, rc2);
-                            grid_rows::<0, true, false>(&grid, r, s, rc2, &mut acc)
-                        }
-                        (true, false) => {
-                            s.reach::<0, false>(&grid, p, rc2);
-                            grid_rows::<0, false, true>(&grid, r, s, rc2, &mut acc)
-                        }
-                        (false, false) => {
-                            s.reach::<0, false>(&grid, p, rc2);
-                            grid_rows::<0, false, false>(&grid, r, s, rc2, &mut acc)
-                        }
-                    }
-                    acc
-                };
-                for fused in [false, true] {
-                    let (short, general) = (run(true, fused, &mut s), run(false, fused, &mut s));
-                    let bits = |a: &[[f64; LANES]; 3]| a.map(|c| c.map(f64::to_bits));
-                    assert_eq!(
-                        bits(&short),
-                        bits(&general),
-                        "{p:?}, row {i}, fused {fused}"
-                    );
-                    assert!(short.iter().flatten().any(|v| *v != 0.0));
-                }
+        let mut seed = 12345u64;
+        let mut unit = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut targets: Vec<V3> = (0..400)
+            .map(|_| [16.4 * unit() - 1.0, 5.0 * unit() - 1.0, 2.0 * unit() - 1.0])
+            .collect();
+        for i in 0..=rows {
+            for j in 0..=cols {
+                let [x, y, z] = node(i, j);
+                targets.push([x + 0.005, y - 0.003, z + 0.004]);
+                targets.push([x - 0.25, y + 0.1, z - 0.2]);
+                let [u, v, w] = node(i, (j + 1).min(cols));
+                targets.push([0.5 * (x + u), 0.5 * (y + v), 0.5 * (z + w) + 0.006]);
             }
         }
-        // Most rows of these targets are clear, the ones at 0.99 edge lengths are not.
-        assert!(clear_rows > 60, "{clear_rows} clear rows");
-        assert!(!grid.bands[0].is_clear(targets[1], rc2));
+        fn both<const F: bool>(grid: &RingGrid, p: V3, rc2: f64) -> (V3, V3, usize) {
+            let mut s = NodeScratch::default();
+            let chosen = grid_point_velocity::<0, F>(&[grid], p, rc2, &mut s);
+            let mut acc = [[0.0; LANES]; 3];
+            s.reach::<0, F>(grid, p, rc2);
+            for i in 0..=grid.rows {
+                grid_rows::<0, F, false>(grid, i..i + 1, &s, rc2, &mut acc);
+            }
+            let clear = grid.bands.iter().filter(|b| b.is_clear(p, rc2)).count();
+            (chosen, reduce(&acc), clear)
+        }
+        for rc in [0.01, 0.4, 1.5] {
+            let (mut clear, mut near) = (0, 0);
+            for p in &targets {
+                for (chosen, general, c) in [
+                    both::<false>(&grid, *p, rc * rc),
+                    both::<true>(&grid, *p, rc * rc),
+                ] {
+                    let bits = |v: V3| v.map(f64::to_bits);
+                    assert_eq!(bits(chosen), bits(general), "rc {rc}, target {p:?}");
+                    clear += c;
+                    near += rows + 1 - c;
+                }
+            }
+            assert!(clear > 0 && near > 0, "rc {rc}: {clear} clear, {near} not");
+        }
     }
 
     /// Both ring-lattice kernels against the scalar reference, at targets where the formula

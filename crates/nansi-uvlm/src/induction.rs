@@ -1143,7 +1143,8 @@ fn wide_leaf(
 }
 
 /// Scratch of one block's evaluation: the traversal stack, and for the near field `p − X` and
-/// `|p − X|` of a leaf's nodes for every target lane (each leaf overwrites what it uses).
+/// its [`node_distance`] for a leaf's nodes and every target lane (each leaf overwrites what it
+/// uses).
 struct BlockScratch {
     stack: Vec<usize>,
     rx: Vec<[f64; TARGET_LEAF]>,
@@ -1179,8 +1180,9 @@ fn leaf_is_clear(tree: &SourceTree, leaf: &Node, t: &BlockLanes, rc2: f64) -> bo
 
 /// Adds to `acc` (without the factor 1/4π) the velocity that the segments of `leaf` induce at
 /// the block's targets: the distance to each node once, then [`pair_factor`] for every edge,
-/// [`LANES`] targets at a time. `FUSED` and `CLEAR` as for [`pair_factor`] (whose cross product is fused here: a leaf's
-/// degenerate edges have zero circulation, as in their [`RingGrid`]).
+/// [`LANES`] targets at a time. `FUSED` and `CLEAR` as for [`pair_factor`], whose cross
+/// product is fused here (the tree keeps no edge of zero circulation, and a [`RingGrid`] gives
+/// its degenerate edges zero).
 #[inline(always)]
 #[allow(clippy::needless_range_loop)]
 fn leaf_velocity<const MODEL: u8, const FUSED: bool, const CLEAR: bool>(
@@ -1337,61 +1339,65 @@ mod tests {
     }
 
     /// The near field takes the cut-off's short (`CLEAR`) path for a leaf that every target of
-    /// the block is clear of; it must give the general path's bits, with and without fused
-    /// multiply-adds. A leaf of a lattice against 32 targets from 1.01 to 4 of its longest
-    /// edges outside its sphere; `leaf_is_clear` must accept a compact block 1.2 edges from
-    /// it and refuse one at 0.99.
+    /// the block is clear of (`leaf_is_clear`). Where it is taken it must give the general
+    /// path's bits, with and without fused multiply-adds: every leaf of a lattice's tree
+    /// against compact blocks of targets at random places and distances (from inside the leaf
+    /// to four of its edges away) and core radii below and above the edge lengths. A test
+    /// that called too much clear fails here; some blocks must be accepted and some refused.
     #[test]
     fn near_field_clear_path_gives_the_general_paths_bits() {
         let grid = sheet(6, 5, 1.0);
         let tree = SourceTree::new(&[&grid]);
-        let leaf = tree.nodes.iter().find(|n| n.children.is_none()).unwrap();
-        let reach = tree.near.l2[leaf.near_edges.clone()]
-            .iter()
-            .fold(0.0, |m: f64, l| m.max(*l))
-            .sqrt();
-        let block = |gap: f64| {
-            let targets: Vec<V3> = (0..TARGET_LEAF)
-                .map(|k| {
-                    let u = k as f64 / (TARGET_LEAF - 1) as f64;
-                    let dir = [(3.0 * u).cos(), (3.0 * u).sin(), 0.6 - u];
-                    let dir = dir.map(|c| c / dot(dir, dir).sqrt());
-                    let d = leaf.radius + (gap + 3.0 * u) * reach;
-                    [0, 1, 2].map(|c| leaf.centre[c] + d * dir[c])
-                })
-                .collect();
-            BlockLanes::new(&targets)
+        let mut seed = 777u64;
+        let mut unit = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
         };
-        let rc2 = 1e-6;
-        let lanes = block(1.01);
-        let mut s = BlockScratch::new(leaf.near_nodes.len());
-        let args = (&tree, leaf, &lanes, rc2);
-        for fused in [false, true] {
+        fn both<const F: bool>(
+            args: (&SourceTree, &Node, &BlockLanes, f64),
+            s: &mut BlockScratch,
+        ) -> [[[u64; TARGET_LEAF]; 3]; 2] {
             let (mut short, mut general) = ([[0.0; TARGET_LEAF]; 3], [[0.0; TARGET_LEAF]; 3]);
-            if fused {
-                leaf_velocity::<0, true, true>(args, &mut s, &mut short);
-                leaf_velocity::<0, true, false>(args, &mut s, &mut general);
-            } else {
-                leaf_velocity::<0, false, true>(args, &mut s, &mut short);
-                leaf_velocity::<0, false, false>(args, &mut s, &mut general);
-            }
-            let bits = |a: &[[f64; TARGET_LEAF]; 3]| a.map(|c| c.map(f64::to_bits));
-            assert_eq!(bits(&short), bits(&general), "fused {fused}");
-            assert!(short.iter().flatten().all(|v| v.is_finite() && *v != 0.0));
+            leaf_velocity::<0, F, true>(args, s, &mut short);
+            leaf_velocity::<0, F, false>(args, s, &mut general);
+            [short, general].map(|a| a.map(|c| c.map(f64::to_bits)))
         }
-        // Compact blocks (spread 0.1 edge) on one side: the decision takes the spheres' gap.
-        let compact = |gap: f64| {
-            let targets: Vec<V3> = (0..TARGET_LEAF)
-                .map(|k| {
-                    let d = leaf.radius + (gap + 0.1 * (k % 2) as f64) * reach;
-                    let side = 0.05 * reach * (k as f64 / TARGET_LEAF as f64 - 0.5);
-                    [leaf.centre[0] + d, leaf.centre[1] + side, leaf.centre[2]]
-                })
-                .collect();
-            BlockLanes::new(&targets)
-        };
-        assert!(leaf_is_clear(&tree, leaf, &compact(1.2), rc2));
-        assert!(!leaf_is_clear(&tree, leaf, &compact(0.99), rc2));
+        let (mut accepted, mut refused) = (0, 0);
+        for leaf in tree.nodes.iter().filter(|n| n.children.is_none()) {
+            let mut s = BlockScratch::new(leaf.near_nodes.len());
+            for rc in [1e-3, 0.4, 0.7] {
+                for _ in 0..80 {
+                    // Mostly in the sheet's plane, where its nodes are, and gaps from -0.5 to
+                    // 1.2 (edges 0.3 and 0.25 long).
+                    let dir = [unit() - 0.5, unit() - 0.5, 0.2 * (unit() - 0.5)];
+                    let dir = dir.map(|c| c / dot(dir, dir).sqrt());
+                    let d = leaf.radius + 0.05 + 1.7 * unit() - 0.5;
+                    let targets: Vec<V3> = (0..TARGET_LEAF)
+                        .map(|_| {
+                            [0, 1, 2].map(|c| leaf.centre[c] + d * dir[c] + 0.05 * (unit() - 0.5))
+                        })
+                        .collect();
+                    let lanes = BlockLanes::new(&targets);
+                    if !leaf_is_clear(&tree, leaf, &lanes, rc * rc) {
+                        refused += 1;
+                        continue;
+                    }
+                    accepted += 1;
+                    let args = (&tree, leaf, &lanes, rc * rc);
+                    for [short, general] in
+                        [both::<false>(args, &mut s), both::<true>(args, &mut s)]
+                    {
+                        assert_eq!(short, general, "rc {rc}, block at {:?}", lanes.centre);
+                    }
+                }
+            }
+        }
+        assert!(
+            accepted > 20 && refused > 20,
+            "{accepted} accepted, {refused} refused"
+        );
     }
 
     /// A cluster's far field, with and without fused multiply-adds, equals the exact velocity

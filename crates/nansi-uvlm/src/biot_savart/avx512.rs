@@ -18,7 +18,8 @@
 //! in the last place, like the two Newton steps it replaced with two operations fewer (the
 //! kernels' tests fail with the step cut to second order). This takes the square roots off the
 //! divide/square-root unit, which the per-edge division already keeps busy. The edge formula
-//! is [`super::pair_factor`]'s, with the same branch-free choices. It is checked against the
+//! is [`super::pair_factor`]'s, its choices made with masks (and a degenerate edge masked
+//! too, though a [`RingGrid`] gives it zero circulation). It is checked against the
 //! scalar reference to 1e-12 relative, on and next to segments too.
 //!
 //! Each target is its own lane and sums its edges in the lattice's order, so its result does
