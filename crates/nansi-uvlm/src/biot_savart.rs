@@ -515,10 +515,10 @@ impl SegmentSet {
 /// Biot–Savart factor `f` of one segment for a target at `r1 = p − a`, `r2 = p − b` with
 /// `n1`, `n2` their lengths as [`node_distance`] gives them, `r0sq = |b − a|²`: the velocity is
 /// `Γ/(4π) f (r1 × r2)`; also returns `r1 × r2`. `MODEL` selects the core (0 Mook, 1
-/// Lamb–Oseen, 2 Vatistas); `FUSED`, fused multiply-adds (see [`mul_add`]). The cross
-/// product is fused only where `FUSED_CROSS` too: fused, it is no longer exactly antisymmetric
-/// in `r1`, `r2`, and that of a degenerate segment leaves a rounding residue instead of zero
-/// (callers that fuse it give such segments zero circulation, as [`RingGrid`] does).
+/// Lamb–Oseen, 2 Vatistas); `FUSED`, fused multiply-adds (see [`mul_add`]). Fused, the cross
+/// product is no longer exactly antisymmetric in `r1`, `r2` (callers that need that pass
+/// `false`), and that of a degenerate segment leaves a rounding residue instead of zero
+/// (callers that fuse give such segments zero circulation, as [`RingGrid`] does).
 ///
 /// Uses `f = (n1 + n2) / (n1 n2 (n1 n2 + r1·r2))`: no division besides one (the textbook form
 /// needs three). Where `r1·r2 < 0` (target abreast of the segment) `n1 n2 + r1·r2` loses
@@ -535,12 +535,7 @@ impl SegmentSet {
 /// subtends less than `2 atan(1/2)`) nor within `rc`, every select above takes its common
 /// side, and leaving them out gives the same bits.
 #[inline(always)]
-pub(crate) fn pair_factor<
-    const MODEL: u8,
-    const FUSED: bool,
-    const FUSED_CROSS: bool,
-    const CLEAR: bool,
->(
+pub(crate) fn pair_factor<const MODEL: u8, const FUSED: bool, const CLEAR: bool>(
     r1: V3,
     r2: V3,
     n1: f64,
@@ -548,16 +543,9 @@ pub(crate) fn pair_factor<
     r0sq: f64,
     rc2: f64,
 ) -> (f64, V3) {
-    let minus = |a: f64, b: f64, c: f64| {
-        if FUSED && FUSED_CROSS {
-            a.mul_add(b, -c)
-        } else {
-            a * b - c
-        }
-    };
-    let cx = minus(r1[1], r2[2], r1[2] * r2[1]);
-    let cy = minus(r1[2], r2[0], r1[0] * r2[2]);
-    let cz = minus(r1[0], r2[1], r1[1] * r2[0]);
+    let cx = mul_add::<FUSED>(r1[1], r2[2], -(r1[2] * r2[1]));
+    let cy = mul_add::<FUSED>(r1[2], r2[0], -(r1[0] * r2[2]));
+    let cz = mul_add::<FUSED>(r1[0], r2[1], -(r1[1] * r2[0]));
     let d12 = mul_add::<FUSED>(r1[0], r2[0], mul_add::<FUSED>(r1[1], r2[1], r1[2] * r2[2]));
     let n12 = n1 * n2;
     let sum = n1 + n2;
@@ -635,7 +623,7 @@ fn lane_factor<const MODEL: u8>(c: &Chunk, l: usize, p: V3, rc2: f64) -> (f64, V
     let r2 = [p[0] - c.xb[l], p[1] - c.yb[l], p[2] - c.zb[l]];
     let r0 = [c.xb[l] - c.xa[l], c.yb[l] - c.ya[l], c.zb[l] - c.za[l]];
     // Unfused: the influence matrices need the exact antisymmetry.
-    pair_factor::<MODEL, false, false, false>(
+    pair_factor::<MODEL, false, false>(
         r1,
         r2,
         node_distance::<MODEL>(dot(r1, r1), rc2),
@@ -995,7 +983,7 @@ impl NodeScratch {
 
 /// Adds the velocity of the edges `a[k] → b[k]` (node indices `a0 + k`, `b0 + k`, k < len)
 /// with circulations `g` and squared lengths `l2` to the lane accumulators; `FUSED` and
-/// `CLEAR` as for [`pair_factor`] (whose cross product is fused here).
+/// `CLEAR` as for [`pair_factor`].
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn edge_run<const MODEL: u8, const FUSED: bool, const CLEAR: bool>(
@@ -1031,7 +1019,7 @@ fn edge_run<const MODEL: u8, const FUSED: bool, const CLEAR: bool>(
         let (xb, yb, zb, nb) = (lanes(bx, k), lanes(by, k), lanes(bz, k), lanes(bn, k));
         let (gk, lk) = (lanes(g, k), lanes(l2, k));
         for l in 0..LANES {
-            let (f, c) = pair_factor::<MODEL, FUSED, true, CLEAR>(
+            let (f, c) = pair_factor::<MODEL, FUSED, CLEAR>(
                 [xa[l], ya[l], za[l]],
                 [xb[l], yb[l], zb[l]],
                 na[l],
@@ -1044,7 +1032,7 @@ fn edge_run<const MODEL: u8, const FUSED: bool, const CLEAR: bool>(
         k += LANES;
     }
     for (l, q) in (k..len).enumerate() {
-        let (f, c) = pair_factor::<MODEL, FUSED, true, CLEAR>(
+        let (f, c) = pair_factor::<MODEL, FUSED, CLEAR>(
             [ax[q], ay[q], az[q]],
             [bx[q], by[q], bz[q]],
             an[q],
@@ -1211,13 +1199,7 @@ mod tests {
             [x, y + 0.005 * x * x, 0.1 * (0.7 * x + 0.3 * y).sin()]
         };
         let grid = RingGrid::new(rows, cols, node, |i, j| 1.0 + 0.1 * (i * j) as f64, false);
-        let mut seed = 12345u64;
-        let mut unit = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut unit = crate::unit_numbers(12345);
         let mut targets: Vec<V3> = (0..400)
             .map(|_| [16.4 * unit() - 1.0, 5.0 * unit() - 1.0, 2.0 * unit() - 1.0])
             .collect();

@@ -1180,9 +1180,9 @@ fn leaf_is_clear(tree: &SourceTree, leaf: &Node, t: &BlockLanes, rc2: f64) -> bo
 
 /// Adds to `acc` (without the factor 1/4π) the velocity that the segments of `leaf` induce at
 /// the block's targets: the distance to each node once, then [`pair_factor`] for every edge,
-/// [`LANES`] targets at a time. `FUSED` and `CLEAR` as for [`pair_factor`], whose cross
-/// product is fused here (the tree keeps no edge of zero circulation, and a [`RingGrid`] gives
-/// its degenerate edges zero).
+/// [`LANES`] targets at a time. `FUSED` and `CLEAR` as for [`pair_factor`] (a fused cross
+/// product needs no degenerate edge: the tree keeps no edge of zero circulation, and a
+/// [`RingGrid`] gives its degenerate edges zero).
 #[inline(always)]
 #[allow(clippy::needless_range_loop)]
 fn leaf_velocity<const MODEL: u8, const FUSED: bool, const CLEAR: bool>(
@@ -1210,7 +1210,7 @@ fn leaf_velocity<const MODEL: u8, const FUSED: bool, const CLEAR: bool>(
             let (a, b) = (a as usize, b as usize);
             for l in 0..LANES {
                 let i = c + l;
-                let (w, cr) = pair_factor::<MODEL, FUSED, true, CLEAR>(
+                let (w, cr) = pair_factor::<MODEL, FUSED, CLEAR>(
                     [s.rx[a][i], s.ry[a][i], s.rz[a][i]],
                     [s.rx[b][i], s.ry[b][i], s.rz[b][i]],
                     s.n[a][i],
@@ -1348,13 +1348,7 @@ mod tests {
     fn near_field_clear_path_gives_the_general_paths_bits() {
         let grid = sheet(6, 5, 1.0);
         let tree = SourceTree::new(&[&grid]);
-        let mut seed = 777u64;
-        let mut unit = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut unit = crate::unit_numbers(777);
         fn both<const F: bool>(
             args: (&SourceTree, &Node, &BlockLanes, f64),
             s: &mut BlockScratch,

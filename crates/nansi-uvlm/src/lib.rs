@@ -63,6 +63,18 @@ pub mod turbulence;
 mod vec3;
 pub mod wake;
 
+/// Deterministic numbers in [0, 1) for the unit tests, from `seed` (the LCG of the integration
+/// tests' `common::Lcg`, which the unit tests cannot reach).
+#[cfg(test)]
+pub(crate) fn unit_numbers(mut seed: u64) -> impl FnMut() -> f64 {
+    move || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
 pub use biot_savart::{CoreModel, CoreRadius, RingGrid, SegmentSet, VortexCore};
 pub use error::{Result, UvlmError};
 pub use flow::{Abscissa, Atmosphere, FlowField, Freestream, GustProfile, TravelingGust};
