@@ -2,7 +2,7 @@
 //! also given per second of the thread's own CPU time (Linux `schedstat`), which other load
 //! does not dilute. `cargo bench -p nansi-uvlm --bench biot_savart_throughput`
 
-use nansi_uvlm::biot_savart::{add_grid_velocities, add_induced_velocities, RingGrid};
+use nansi_uvlm::biot_savart::{add_induced_velocities, LatticeKernel, RingGrid};
 use nansi_uvlm::{CoreModel, SegmentSet};
 use std::time::Instant;
 
@@ -73,19 +73,22 @@ fn main() {
     println!("| kernel | core | threads | interactions/s (wall) | per CPU-second |");
     println!("|---|---|---|---|---|");
     let mut out = vec![[0.0; 3]; n];
-    for kernel in ["SegmentSet", "RingGrid"] {
-        for model in MODELS {
+    for model in MODELS {
+        for threads in THREADS {
+            let (wall, cpu) = measure(threads, n * n, || {
+                add_induced_velocities(&set, model, 1e-3, &targets, &mut out)
+            });
+            println!("| SegmentSet | {model:?} | {threads} | {wall:.3e} | {cpu:.3e} |");
+        }
+    }
+    for model in MODELS {
+        for kernel in LatticeKernel::available(model) {
             for threads in THREADS {
-                let (wall, cpu) = if kernel == "SegmentSet" {
-                    measure(threads, n * n, || {
-                        add_induced_velocities(&set, model, 1e-3, &targets, &mut out)
-                    })
-                } else {
-                    measure(threads, grid.segment_count() * n, || {
-                        add_grid_velocities(&[&grid], model, 1e-3, &targets, &mut out)
-                    })
-                };
-                println!("| {kernel} | {model:?} | {threads} | {wall:.3e} | {cpu:.3e} |");
+                let (wall, cpu) = measure(threads, grid.segment_count() * n, || {
+                    kernel.add_velocities(&[&grid], model, 1e-3, &targets, &mut out)
+                });
+                let name = kernel.name();
+                println!("| RingGrid ({name}) | {model:?} | {threads} | {wall:.3e} | {cpu:.3e} |");
             }
         }
     }

@@ -15,20 +15,70 @@ const CHAINS: usize = 12;
 
 type Regs = [[f64; W]; CHAINS];
 
-#[multiversion(targets(
-    "x86_64+avx512f+avx512vl+avx512dq+avx2+fma+avx",
-    "x86_64+avx2+fma+avx",
-    "aarch64+neon"
-))]
-fn fma_loop(mut r: Regs, a: f64, b: f64, iters: usize) -> Regs {
-    for _ in 0..iters {
-        for c in r.iter_mut() {
-            for x in c.iter_mut() {
+/// Independent FMA chains, one register each: two FMA units of latency 4 need eight, and
+/// ten leave room for the two constants within AVX2's sixteen registers (twelve registers of
+/// eight lanes, as for the divisions, are 24 AVX2 registers: they spill, and the loop then
+/// measures the stores, half the FMA rate).
+const FMA_CHAINS: usize = 10;
+
+/// FMA lane-operations per second in registers of the widest vector unit, written with
+/// intrinsics on x86 (the compiler leaves a plain loop of ten chains scalar).
+fn fma_rate() -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::*;
+        #[target_feature(enable = "avx512f")]
+        fn wide(iters: usize) -> f64 {
+            let (a, b) = (
+                _mm512_set1_pd(black_box(0.999_999)),
+                _mm512_set1_pd(black_box(1e-7)),
+            );
+            let mut r = [_mm512_set1_pd(black_box(1.0)); FMA_CHAINS];
+            for _ in 0..iters {
+                for x in r.iter_mut() {
+                    *x = _mm512_fmadd_pd(*x, a, b);
+                }
+            }
+            r.iter().map(|x| _mm512_reduce_add_pd(*x)).sum()
+        }
+        #[target_feature(enable = "avx2,fma")]
+        fn narrow(iters: usize) -> f64 {
+            let (a, b) = (
+                _mm256_set1_pd(black_box(0.999_999)),
+                _mm256_set1_pd(black_box(1e-7)),
+            );
+            let mut r = [_mm256_set1_pd(black_box(1.0)); FMA_CHAINS];
+            for _ in 0..iters {
+                for x in r.iter_mut() {
+                    *x = _mm256_fmadd_pd(*x, a, b);
+                }
+            }
+            let mut lanes = [0.0; 4];
+            let sum = r
+                .iter()
+                .fold(_mm256_setzero_pd(), |s, x| _mm256_add_pd(s, *x));
+            // SAFETY: `lanes` holds the four lanes the store writes.
+            unsafe { _mm256_storeu_pd(lanes.as_mut_ptr(), sum) };
+            lanes.iter().sum()
+        }
+        if is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU has AVX-512F.
+            return lane_rate(8 * FMA_CHAINS, |n| unsafe { wide(n) });
+        }
+        if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU has AVX2 and FMA.
+            return lane_rate(4 * FMA_CHAINS, |n| unsafe { narrow(n) });
+        }
+    }
+    lane_rate(FMA_CHAINS, |n| {
+        let (mut r, a, b) = black_box(([1.0f64; FMA_CHAINS], 0.999_999, 1e-7));
+        for _ in 0..n {
+            for x in r.iter_mut() {
                 *x = x.mul_add(a, b);
             }
         }
-    }
-    r
+        r.iter().sum::<f64>()
+    })
 }
 
 #[multiversion(targets(
@@ -66,13 +116,18 @@ fn sqrt_loop(mut r: Regs, a: f64, iters: usize) -> Regs {
 }
 
 fn rate(f: impl Fn(usize) -> Regs) -> f64 {
+    lane_rate(CHAINS * W, f)
+}
+
+/// Best of five rates of `lanes` lane-operations per step of `f(steps)`.
+fn lane_rate<T>(lanes: usize, f: impl Fn(usize) -> T) -> f64 {
     let iters = 2_000_000;
     black_box(f(iters / 10));
     let mut best = 0.0f64;
     for _ in 0..5 {
         let t0 = Instant::now();
         black_box(f(iters));
-        best = best.max((iters * CHAINS * W) as f64 / t0.elapsed().as_secs_f64());
+        best = best.max((iters * lanes) as f64 / t0.elapsed().as_secs_f64());
     }
     best
 }
@@ -80,7 +135,7 @@ fn rate(f: impl Fn(usize) -> Regs) -> f64 {
 fn main() {
     let init: Regs =
         std::array::from_fn(|c| std::array::from_fn(|l| 1.0 + 0.01 * (c * W + l) as f64));
-    let fma = rate(|n| fma_loop(init, 0.999_999, 1e-7, n));
+    let fma = fma_rate();
     let div = rate(|n| div_loop(init, 2.0, n));
     let sqrt = rate(|n| sqrt_loop(init, 1.000_001, n));
     println!("machine limits, 1 thread, f64 lane-operations per second:");

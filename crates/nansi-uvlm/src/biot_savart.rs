@@ -27,11 +27,13 @@
 //! field fuse their multiply-adds (`mul_add`), the general kernel does not (the influence
 //! matrices need its exact antisymmetry).
 //!
-//! On a CPU with AVX-512F the ring-lattice kernel and the tree code's near field run instead
-//! as explicit AVX-512 code (`avx512`, Mook and Vatistas cores; its own copy of the edge
-//! formula, written with masks), vectorised over targets with node distances from a refined
-//! reciprocal square root: about twice the rate, the same results to round-off (another
-//! summation order), and still independent of the thread count.
+//! On x86 CPUs with AVX-512F, or else AVX2 and FMA, the ring-lattice kernel and the tree
+//! code's near field run instead as explicit vector code vectorised over targets (`wide`:
+//! one walk over the lattice, with the edge formula written with masks for each instruction
+//! set in `avx512` and `avx2`; Mook and Vatistas cores). AVX-512 takes its node distances
+//! from a refined reciprocal square root. The results are the same to round-off (another
+//! summation order) and still independent of the thread count; [`LatticeKernel`] runs each
+//! for comparison.
 
 use crate::error::{finite, positive, Result};
 use crate::vec3::{cross, dot, norm, V3};
@@ -39,7 +41,10 @@ use multiversion::{multiversion, target::target_cfg_f};
 use rayon::prelude::*;
 
 #[cfg(target_arch = "x86_64")]
-pub(crate) mod avx512;
+mod avx2;
+#[cfg(target_arch = "x86_64")]
+mod avx512;
+pub(crate) mod wide;
 
 /// Number of segments processed together by the kernel (one AVX-512 register of f64).
 pub const LANES: usize = 8;
@@ -750,15 +755,34 @@ impl Band {
     /// Whether `p` is clear of every edge of the band for the core radius `sqrt(rc2)`.
     #[inline(always)]
     fn is_clear(&self, p: V3, rc2: f64) -> bool {
+        self.is_clear_of(p, p, rc2)
+    }
+
+    /// Whether every point of the box `lo..hi` is clear of every edge of the band for the core
+    /// radius `sqrt(rc2)`.
+    #[inline(always)]
+    fn is_clear_of(&self, lo: V3, hi: V3, rc2: f64) -> bool {
         let mut d2 = 0.0;
-        for ((lo, hi), x) in self.lo.iter().zip(&self.hi).zip(p) {
-            let gap = (lo - x).max(x - hi).max(0.0);
+        for d in 0..3 {
+            let gap = (self.lo[d] - hi[d]).max(lo[d] - self.hi[d]).max(0.0);
             d2 += gap * gap;
         }
         // (`max` drops a NaN coordinate, so a NaN target may be called clear; it gives NaN on
         // either path.)
         d2 > self.l2_max.max(rc2) * CLEAR_SLACK
     }
+}
+
+/// Axis-aligned bounds (lower, upper) of `points` \[m\].
+fn bounds(points: &[V3]) -> (V3, V3) {
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for p in points {
+        for d in 0..3 {
+            lo[d] = lo[d].min(p[d]);
+            hi[d] = hi[d].max(p[d]);
+        }
+    }
+    (lo, hi)
 }
 
 impl RingGrid {
@@ -853,13 +877,12 @@ impl RingGrid {
     /// [`Band`] of node row `i` (with row `i − 1` if any).
     fn band(&self, i: usize) -> Band {
         let c1 = self.cols + 1;
-        let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-        for k in i.saturating_sub(1) * c1..(i + 1) * c1 {
-            for (d, v) in [self.x[k], self.y[k], self.z[k]].into_iter().enumerate() {
-                lo[d] = lo[d].min(v);
-                hi[d] = hi[d].max(v);
-            }
-        }
+        let nodes = i.saturating_sub(1) * c1..(i + 1) * c1;
+        let (lo, hi) = bounds(
+            &nodes
+                .map(|k| [self.x[k], self.y[k], self.z[k]])
+                .collect::<Vec<_>>(),
+        );
         let span = &self.l2_span[i * self.cols..(i + 1) * self.cols];
         let chord = match i {
             0 => &[][..],
@@ -1138,38 +1161,69 @@ pub fn add_grid_velocities(
     targets: &[[f64; 3]],
     out: &mut [[f64; 3]],
 ) {
-    grid_velocities(grids, model, rc, targets, out, avx512_usable(model));
+    grid_velocities(grids, model, rc, targets, out, wide_kernel(model));
 }
 
-/// Whether [`add_grid_velocities`] runs the AVX-512 kernel for `model` on this CPU (not for
-/// Lamb–Oseen, whose `exp` has no vector instruction).
-pub(crate) fn avx512_usable(model: CoreModel) -> bool {
-    #[cfg(target_arch = "x86_64")]
-    return avx512::grid_block(model).is_some() && avx512::available();
-    #[cfg(not(target_arch = "x86_64"))]
-    return false;
+/// The lattice kernel vectorised over targets that [`add_grid_velocities`] runs for `model`
+/// on this CPU, if any (the widest; none for Lamb–Oseen, whose `exp` has no vector
+/// instruction).
+fn wide_kernel(model: CoreModel) -> Option<wide::GridKernel> {
+    wide::grid_kernels(model).first().copied()
 }
 
-/// [`add_grid_velocities`] on the AVX-512 kernel (`wide`, which [`avx512_usable`] must allow)
-/// or on the portable one.
+/// One of the ring-lattice kernels behind [`add_grid_velocities`], for benchmarks and checks
+/// that compare them: the portable one (auto-vectorised over edges) and those vectorised over
+/// targets that this CPU runs. They agree to round-off.
+#[derive(Clone, Copy)]
+pub struct LatticeKernel {
+    wide: Option<wide::GridKernel>,
+}
+
+impl LatticeKernel {
+    /// The kernels this CPU runs for `model`, the one [`add_grid_velocities`] takes first and
+    /// the portable one last.
+    pub fn available(model: CoreModel) -> Vec<Self> {
+        let wide = wide::grid_kernels(model).into_iter().map(Some);
+        wide.chain([None]).map(|wide| Self { wide }).collect()
+    }
+
+    /// Its instruction set: "AVX-512", "AVX2" or "portable".
+    pub fn name(&self) -> &'static str {
+        self.wide.map_or("portable", |k| k.name)
+    }
+
+    /// [`add_grid_velocities`] on this kernel.
+    pub fn add_velocities(
+        &self,
+        grids: &[&RingGrid],
+        model: CoreModel,
+        rc: f64,
+        targets: &[[f64; 3]],
+        out: &mut [[f64; 3]],
+    ) {
+        let wide = self.wide.filter(|_| model != CoreModel::LambOseen);
+        grid_velocities(grids, model, rc, targets, out, wide);
+    }
+}
+
+/// [`add_grid_velocities`] on a kernel vectorised over targets (`wide`, one of
+/// [`wide::grid_kernels`]) or on the portable one.
 fn grid_velocities(
     grids: &[&RingGrid],
     model: CoreModel,
     rc: f64,
     targets: &[[f64; 3]],
     out: &mut [[f64; 3]],
-    wide: bool,
+    wide: Option<wide::GridKernel>,
 ) {
     let rc2 = rc * rc;
     let n = targets.len().min(out.len());
-    debug_assert!(!wide || avx512_usable(model));
-    #[cfg(target_arch = "x86_64")]
-    if let Some(block) = wide.then(|| avx512::grid_block(model)).flatten() {
+    if let Some(k) = wide {
         out[..n]
-            .par_chunks_mut(avx512::BLOCK)
-            .zip(targets[..n].par_chunks(avx512::BLOCK))
-            // SAFETY: `avx512_usable` found AVX-512F.
-            .for_each(|(o, t)| unsafe { block(grids, rc2, t, o) });
+            .par_chunks_mut(k.block)
+            .zip(targets[..n].par_chunks(k.block))
+            // SAFETY: `wide::grid_kernels` found the kernel's CPU features.
+            .for_each(|(o, t)| unsafe { (k.run)(grids, rc2, t, o) });
         return;
     }
     out[..n]
@@ -1189,7 +1243,8 @@ mod tests {
     /// balls, abreast within the core, just past the nodes of each row), with core radii below
     /// and above the edge lengths (1.2 chordwise, more than twice the spanwise 0.5). A test of
     /// the bounds that called too much clear (leaving out the core radius, the chordwise edges
-    /// or the row before) fails here.
+    /// or the row before) fails here. The same for each kernel vectorised over targets, which
+    /// chooses per block of targets.
     #[test]
     fn choosing_the_clear_path_changes_no_bits() {
         let (rows, cols) = (12, 6);
@@ -1237,6 +1292,50 @@ mod tests {
                 }
             }
             assert!(clear > 0 && near > 0, "rc {rc}: {clear} clear, {near} not");
+        }
+        // The kernels vectorised over targets choose per block of targets: blocks of nearby
+        // targets about each of the targets above, against the same kernel on the general
+        // path everywhere.
+        for k in wide::grid_kernels(CoreModel::MookCutoff) {
+            let blocks: Vec<V3> = targets
+                .iter()
+                .flat_map(|p| {
+                    let jitter: Vec<V3> = (0..k.block)
+                        .map(|_| p.map(|c| c + 0.04 * (unit() - 0.5)))
+                        .collect();
+                    jitter
+                })
+                .collect();
+            for rc in [0.01, 0.4, 1.5] {
+                let (mut chosen, mut general) =
+                    (vec![[0.0; 3]; blocks.len()], vec![[0.0; 3]; blocks.len()]);
+                let mut clear = 0;
+                for ((t, c), g) in blocks
+                    .chunks(k.block)
+                    .zip(chosen.chunks_mut(k.block))
+                    .zip(general.chunks_mut(k.block))
+                {
+                    // SAFETY: `grid_kernels` found the kernel's CPU features.
+                    unsafe {
+                        (k.run)(&[&grid], rc * rc, t, c);
+                        (k.general)(&[&grid], rc * rc, t, g);
+                    }
+                    let (lo, hi) = bounds(t);
+                    clear += grid
+                        .bands
+                        .iter()
+                        .filter(|b| b.is_clear_of(lo, hi, rc * rc))
+                        .count();
+                }
+                let bits = |v: &[V3]| v.iter().map(|x| x.map(f64::to_bits)).collect::<Vec<_>>();
+                assert!(bits(&chosen) == bits(&general), "{}, rc {rc}", k.name);
+                let rows = (blocks.len() / k.block) * (rows + 1);
+                assert!(
+                    clear > 0 && clear < rows,
+                    "{}, rc {rc}: {clear} of {rows}",
+                    k.name
+                );
+            }
         }
     }
 
@@ -1292,10 +1391,11 @@ mod tests {
             CoreModel::Vatistas2,
             CoreModel::LambOseen,
         ] {
-            for wide in [false, true]
+            for wide in [None]
                 .into_iter()
-                .take(1 + avx512_usable(model) as usize)
+                .chain(wide::grid_kernels(model).into_iter().map(Some))
             {
+                let name = wide.map_or("portable", |k| k.name);
                 let mut v = vec![[0.0; 3]; targets.len()];
                 grid_velocities(&[&grid], model, rc, &targets, &mut v, wide);
                 let mut worst: f64 = 0.0;
@@ -1311,16 +1411,15 @@ mod tests {
                     worst = worst.max(err / scale);
                     assert!(
                         err <= 1e-12 * scale,
-                        "{model:?}, wide {wide}, target {p:?}: {vk:?} against {r:?}"
+                        "{model:?}, {name}, target {p:?}: {vk:?} against {r:?}"
                     );
                 }
-                println!("{model:?}, AVX-512 {wide}: worst difference {worst:.1e} of the summed magnitudes");
+                println!(
+                    "{model:?}, {name}: worst difference {worst:.1e} of the summed magnitudes"
+                );
                 let mut v = [[0.0; 3]];
                 grid_velocities(&[&grid], model, rc, &[[f64::NAN, 0.3, 0.1]], &mut v, wide);
-                assert!(
-                    v[0].iter().all(|x| x.is_nan()),
-                    "{model:?}, wide {wide}: {v:?}"
-                );
+                assert!(v[0].iter().all(|x| x.is_nan()), "{model:?}, {name}: {v:?}");
             }
         }
     }

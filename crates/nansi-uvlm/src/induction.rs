@@ -34,6 +34,7 @@
 //! deterministic). Blocks of targets run in parallel on rayon, each with its own fixed traversal
 //! order, so results are identical for any thread count.
 
+use crate::biot_savart::wide::{self, LeafKernel};
 use crate::biot_savart::{
     add_grid_velocities, mul_add, node_distance, pair_factor, CoreModel, RingGrid, CLEAR_SLACK,
     LANES,
@@ -960,16 +961,16 @@ impl SourceTree {
         targets: &[V3],
         out: &mut [V3],
     ) {
-        let wide = crate::biot_savart::avx512_usable(model);
+        let wide = wide::leaf_kernels(model).first().copied();
         self.add_velocities_on(theta, (model, wide), rc, targets, out);
     }
 
-    /// [`Self::add_velocities`] with the near field on the AVX-512 kernel (`wide`, which
-    /// [`crate::biot_savart::avx512_usable`] must allow) or on the portable one.
+    /// [`Self::add_velocities`] with the near field on a kernel vectorised over targets
+    /// (`wide`, one of [`wide::leaf_kernels`]) or on the portable one.
     fn add_velocities_on(
         &self,
         theta: f64,
-        (model, wide): (CoreModel, bool),
+        (model, wide): (CoreModel, Option<LeafKernel>),
         rc: f64,
         targets: &[V3],
         out: &mut [V3],
@@ -1037,7 +1038,7 @@ impl BlockLanes {
 fn add_block(
     tree: &SourceTree,
     theta: f64,
-    (model, wide): (CoreModel, bool),
+    (model, wide): (CoreModel, Option<LeafKernel>),
     rc: f64,
     lanes: &BlockLanes,
     scratch: &mut BlockScratch,
@@ -1080,15 +1081,29 @@ fn add_block(
             // Right pushed first so the left child is visited first: a fixed order.
             stack.push(r);
             stack.push(l);
-        } else if !(wide && wide_leaf(tree, node, lanes, (model, rc2), scratch, &mut near)) {
+        } else {
+            let clear = model == CoreModel::MookCutoff && leaf_is_clear(tree, node, lanes, rc2);
             let args = (tree, node, lanes, rc2);
-            match model {
-                CoreModel::MookCutoff if leaf_is_clear(tree, node, lanes, rc2) => {
+            match (model, wide) {
+                (_, Some(kernel)) => wide_leaf(
+                    kernel,
+                    (tree, node, lanes),
+                    (rc2, clear),
+                    scratch,
+                    &mut near,
+                ),
+                (CoreModel::MookCutoff, _) if clear => {
                     leaf_velocity::<0, FUSED, true>(args, scratch, &mut near)
                 }
-                CoreModel::MookCutoff => leaf_velocity::<0, FUSED, false>(args, scratch, &mut near),
-                CoreModel::LambOseen => leaf_velocity::<1, FUSED, false>(args, scratch, &mut near),
-                CoreModel::Vatistas2 => leaf_velocity::<2, FUSED, false>(args, scratch, &mut near),
+                (CoreModel::MookCutoff, _) => {
+                    leaf_velocity::<0, FUSED, false>(args, scratch, &mut near)
+                }
+                (CoreModel::LambOseen, _) => {
+                    leaf_velocity::<1, FUSED, false>(args, scratch, &mut near)
+                }
+                (CoreModel::Vatistas2, _) => {
+                    leaf_velocity::<2, FUSED, false>(args, scratch, &mut near)
+                }
             }
         }
     }
@@ -1100,24 +1115,18 @@ fn add_block(
     }
 }
 
-/// [`leaf_velocity`] on the AVX-512 kernel, if `model` has one (`wide`, which
-/// [`crate::biot_savart::avx512_usable`] must have allowed); false where it has not run.
-#[cfg(target_arch = "x86_64")]
+/// [`leaf_velocity`] on `kernel` (one of [`wide::leaf_kernels`]), on the short path where
+/// `clear`.
 fn wide_leaf(
-    tree: &SourceTree,
-    leaf: &Node,
-    t: &BlockLanes,
-    (model, rc2): (CoreModel, f64),
+    kernel: LeafKernel,
+    (tree, leaf, t): (&SourceTree, &Node, &BlockLanes),
+    (rc2, clear): (f64, bool),
     s: &mut BlockScratch,
     acc: &mut [[f64; TARGET_LEAF]; 3],
-) -> bool {
-    use crate::biot_savart::avx512;
-    const { assert!(TARGET_LEAF == avx512::LEAF_TARGETS) };
-    let Some(kernel) = avx512::leaf(model) else {
-        return false;
-    };
+) {
+    const { assert!(TARGET_LEAF == wide::LEAF_TARGETS) };
     let (f, n, e) = (&tree.near, leaf.near_nodes.clone(), leaf.near_edges.clone());
-    let edges = avx512::Leaf {
+    let edges = wide::Leaf {
         nodes: [&f.x[n.clone()], &f.y[n.clone()], &f.z[n]],
         a: &f.a[e.clone()],
         b: &f.b[e.clone()],
@@ -1125,21 +1134,8 @@ fn wide_leaf(
         l2: &f.l2[e],
     };
     let scratch = [&mut s.rx[..], &mut s.ry[..], &mut s.rz[..], &mut s.n[..]];
-    // SAFETY: `avx512_usable` found AVX-512F.
-    unsafe { kernel([&t.x, &t.y, &t.z], &edges, rc2, scratch, acc) };
-    true
-}
-
-#[cfg(not(target_arch = "x86_64"))]
-fn wide_leaf(
-    _: &SourceTree,
-    _: &Node,
-    _: &BlockLanes,
-    _: (CoreModel, f64),
-    _: &mut BlockScratch,
-    _: &mut [[f64; TARGET_LEAF]; 3],
-) -> bool {
-    false
+    // SAFETY: `wide::leaf_kernels` found the kernel's CPU features.
+    unsafe { kernel([&t.x, &t.y, &t.z], &edges, rc2, clear, scratch, acc) };
 }
 
 /// Scratch of one block's evaluation: the traversal stack, and for the near field `p − X` and
@@ -1317,7 +1313,10 @@ mod tests {
         let tree = SourceTree::new(&[&grid]);
         let segments = grid.to_segments();
         for model in [CoreModel::MookCutoff, CoreModel::Vatistas2] {
-            for wide in [false, crate::biot_savart::avx512_usable(model)] {
+            for wide in [None]
+                .into_iter()
+                .chain(wide::leaf_kernels(model).into_iter().map(Some))
+            {
                 let mut v = vec![[0.0; 3]; targets.len()];
                 tree.add_velocities_on(0.0, (model, wide), 1e-3, &targets, &mut v);
                 for (p, vk) in targets.iter().zip(&v) {
@@ -1331,7 +1330,8 @@ mod tests {
                     let err = (0..3).map(|c| (vk[c] - r[c]).abs()).fold(0.0, f64::max);
                     assert!(
                         err <= 1e-12 * scale,
-                        "{model:?} wide {wide} at {p:?}: {vk:?}, {r:?}"
+                        "{model:?} wide {} at {p:?}: {vk:?}, {r:?}",
+                        wide.is_some()
                     );
                 }
             }
