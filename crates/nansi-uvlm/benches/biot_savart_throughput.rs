@@ -85,7 +85,7 @@ fn main() {
         for kernel in LatticeKernel::available(model) {
             for threads in THREADS {
                 let (wall, cpu) = measure(threads, grid.segment_count() * n, || {
-                    kernel.add_velocities(&[&grid], model, 1e-3, &targets, &mut out)
+                    kernel.add_velocities(&[&grid], 1e-3, &targets, &mut out)
                 });
                 let name = kernel.name();
                 println!("| RingGrid ({name}) | {model:?} | {threads} | {wall:.3e} | {cpu:.3e} |");

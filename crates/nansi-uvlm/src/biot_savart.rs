@@ -774,7 +774,7 @@ impl Band {
 }
 
 /// Axis-aligned bounds (lower, upper) of `points` \[m\].
-fn bounds(points: &[V3]) -> (V3, V3) {
+fn bounds(points: impl IntoIterator<Item = V3>) -> (V3, V3) {
     let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
     for p in points {
         for d in 0..3 {
@@ -878,11 +878,7 @@ impl RingGrid {
     fn band(&self, i: usize) -> Band {
         let c1 = self.cols + 1;
         let nodes = i.saturating_sub(1) * c1..(i + 1) * c1;
-        let (lo, hi) = bounds(
-            &nodes
-                .map(|k| [self.x[k], self.y[k], self.z[k]])
-                .collect::<Vec<_>>(),
-        );
+        let (lo, hi) = bounds(nodes.map(|k| [self.x[k], self.y[k], self.z[k]]));
         let span = &self.l2_span[i * self.cols..(i + 1) * self.cols];
         let chord = match i {
             0 => &[][..],
@@ -1171,11 +1167,12 @@ fn wide_kernel(model: CoreModel) -> Option<wide::GridKernel> {
     wide::grid_kernels(model).first().copied()
 }
 
-/// One of the ring-lattice kernels behind [`add_grid_velocities`], for benchmarks and checks
-/// that compare them: the portable one (auto-vectorised over edges) and those vectorised over
-/// targets that this CPU runs. They agree to round-off.
+/// One of the ring-lattice kernels behind [`add_grid_velocities`] for one core model, for
+/// benchmarks and checks that compare them: the portable one (auto-vectorised over edges) and
+/// those vectorised over targets that this CPU runs. They agree to round-off.
 #[derive(Clone, Copy)]
 pub struct LatticeKernel {
+    model: CoreModel,
     wide: Option<wide::GridKernel>,
 }
 
@@ -1184,7 +1181,9 @@ impl LatticeKernel {
     /// the portable one last.
     pub fn available(model: CoreModel) -> Vec<Self> {
         let wide = wide::grid_kernels(model).into_iter().map(Some);
-        wide.chain([None]).map(|wide| Self { wide }).collect()
+        wide.chain([None])
+            .map(|wide| Self { model, wide })
+            .collect()
     }
 
     /// Its instruction set: "AVX-512", "AVX2" or "portable".
@@ -1192,17 +1191,15 @@ impl LatticeKernel {
         self.wide.map_or("portable", |k| k.name)
     }
 
-    /// [`add_grid_velocities`] on this kernel.
+    /// [`add_grid_velocities`] on this kernel, with its core model.
     pub fn add_velocities(
         &self,
         grids: &[&RingGrid],
-        model: CoreModel,
         rc: f64,
         targets: &[[f64; 3]],
         out: &mut [[f64; 3]],
     ) {
-        let wide = self.wide.filter(|_| model != CoreModel::LambOseen);
-        grid_velocities(grids, model, rc, targets, out, wide);
+        grid_velocities(grids, self.model, rc, targets, out, self.wide);
     }
 }
 
@@ -1320,7 +1317,7 @@ mod tests {
                         (k.run)(&[&grid], rc * rc, t, c);
                         (k.general)(&[&grid], rc * rc, t, g);
                     }
-                    let (lo, hi) = bounds(t);
+                    let (lo, hi) = bounds(t.iter().copied());
                     clear += grid
                         .bands
                         .iter()

@@ -10,8 +10,9 @@
 //!
 //! The edge formula is [`super::pair_factor`]'s, its choices made with blends and masks.
 //! Against the AVX-512 version of [`super::avx512`]: no mask registers, so the cut-off's
-//! zeros are an `and` with the comparison's lanes, and a degenerate edge (zero length) is
-//! left out, which a [`RingGrid`] also gives zero circulation.
+//! zeros are an `and` with the comparison's lanes. A degenerate edge (zero length) has zero
+//! circulation in a [`RingGrid`], which the cut-off's finite factor turns into an exact zero;
+//! Vatistas' factor is 0/0 there, so that core leaves the edge out.
 
 use super::wide::{self, GridBlock, GridKernel, Lanes, Leaf, LeafKernel, Reach, Wide};
 use super::{CoreModel, RingGrid};

@@ -303,7 +303,7 @@ pub(super) unsafe fn add_grid_block<
             ld[k] = targets[k.min(n - 1)][d];
         }
     }
-    let (lo, hi) = super::bounds(&targets[..n]);
+    let (lo, hi) = super::bounds(targets[..n].iter().copied());
     let mut t = [[W::splat(0.0); 3]; H];
     for (h, th) in t.iter_mut().enumerate() {
         for (td, ld) in th.iter_mut().zip(&lanes) {
