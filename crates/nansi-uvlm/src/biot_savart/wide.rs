@@ -311,7 +311,8 @@ pub(super) unsafe fn add_grid_block<
         }
     }
     let mut acc = [[W::splat(0.0); 3]; H];
-    let mut row = Vec::new();
+    // One allocation per call: the longest row of any grid.
+    let mut row = Vec::with_capacity(grids.iter().map(|g| g.cols + 1).max().unwrap_or(0));
     for grid in grids {
         if grid.x.is_empty() {
             continue;
