@@ -34,7 +34,7 @@ enum Op {
 
 /// Lane-operations per second of `op` in 512-bit registers, written with intrinsics: the
 /// compiler's own AVX-512 code for the plain loops below uses 256-bit registers (LLVM prefers
-/// them by default), which measured half the 512-bit division rate the lattice kernel gets.
+/// them by default), which measured a fifth of the 512-bit division rate on AMD Zen 5.
 #[cfg(target_arch = "x86_64")]
 fn zmm_rate(op: Op) -> Option<f64> {
     use std::arch::x86_64::*;
