@@ -346,8 +346,18 @@ impl Uvlm {
         change: GeometryChange,
     ) -> Result<()> {
         self.lattice.set_nodes(nodes, velocities)?;
-        if self.params.symmetry && nodes.iter().any(|p| p[1] < 0.0) {
-            return Err(invalid("uvlm.symmetry", "a half wing must stay in y >= 0"));
+        if self.params.symmetry {
+            if let Some((k, p)) = nodes.iter().enumerate().find(|(_, p)| p[1] < 0.0) {
+                return Err(invalid(
+                    "uvlm.symmetry",
+                    format!(
+                        "a half wing must stay in y >= 0, but as it deformed node {k} reached \
+                         y = {:.6e} m: the motion or the loads carry it across the plane of \
+                         symmetry; model the whole wing (no symmetry) or reduce them",
+                        p[1]
+                    ),
+                ));
+            }
         }
         self.panels = self.lattice.panels();
         let same = |a: &[V3], b: &[V3]| {

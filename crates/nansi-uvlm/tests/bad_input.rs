@@ -181,6 +181,22 @@ fn other_invalid_inputs_are_errors() {
     assert!(
         msg(Uvlm::new(Lattice::from_geometry(&wing()).unwrap(), p)).starts_with("uvlm.symmetry")
     );
+    // A half wing that deforms across y = 0 is named with the node that crossed and the
+    // cause, not only the rule (the wing was valid when the solver was built).
+    let mut half = wing();
+    for st in &mut half.stations {
+        st.leading_edge_m[1] += 4.0;
+    }
+    let lattice = Lattice::from_geometry(&half).unwrap();
+    let mut nodes = lattice.nodes().to_vec();
+    let mut s = Uvlm::new(lattice, p).unwrap();
+    nodes[2][1] = -0.01;
+    let v = vec![[0.0; 3]; nodes.len()];
+    let m = msg(s.set_surface(&nodes, &v, GeometryChange::Deformed));
+    assert!(
+        m.starts_with("uvlm.symmetry") && m.contains("node 2") && m.contains("as it deformed"),
+        "{m}"
+    );
     let mut w = wing();
     w.stations[1].leading_edge_m[1] = -4.0;
     assert!(msg(Lattice::from_geometry(&w)).contains("strictly increasing y"));
