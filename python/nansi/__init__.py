@@ -127,7 +127,9 @@ class FlutterResult:
     Attributes:
         summary: what ``nansi flutter --json`` prints: ``flutter_speed_m_s`` [m/s],
             ``flutter_frequency_rad_s`` [rad/s], ``divergence_speed_m_s`` [m/s] (None when
-            none in the range), ``crossings`` (every change of stability), ``failures`` (speeds
+            none in the range), ``crossings`` (every change of stability),
+            ``unstable_at_first_speed`` (modes already unstable at the first speed: their onset
+            lies below the range), ``failures`` (speeds
             whose equilibrium, eigen-solution, divergence check or crossing refinement failed,
             with the reason), ``failed_speeds`` (their number), timings.
         speeds_m_s: the speeds of the sweep [m/s].

@@ -906,6 +906,20 @@ pub struct Crossing {
     pub onset: bool,
 }
 
+/// A tracked mode already unstable at the first speed whose modes were found: its onset (or
+/// divergence, for a real root) lies below the range.
+#[derive(Clone, Debug, PartialEq)]
+pub struct UnstableAtStart {
+    /// Index into [`FlutterResult::modes`].
+    pub mode: usize,
+    /// That first speed \[m/s\].
+    pub speed_m_s: f64,
+    /// Its frequency there \[rad/s\].
+    pub frequency_rad_s: f64,
+    /// Its damping ratio there (negative) \[-\].
+    pub damping_ratio: f64,
+}
+
 /// A speed at which the equilibrium or the eigen-solution failed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SpeedFailure {
@@ -960,6 +974,9 @@ pub struct FlutterResult {
     pub failures: Vec<SpeedFailure>,
     /// Shape of the lowest flutter onset (at its crossing speed).
     pub flutter_mode: Option<ModeShape>,
+    /// Modes unstable at the first speed of the sweep that converged: no crossing in the range
+    /// reports their onset, which lies below it.
+    pub unstable_at_start: Vec<UnstableAtStart>,
     /// Where the time went.
     pub timing: SweepTiming,
 }
@@ -1263,23 +1280,25 @@ impl Sweep<'_> {
         self.point(eq, Some(prev), only)
     }
 
-    /// Regula falsi (Illinois) on the growth rate of mode `j` between two converged speeds.
+    /// Regula falsi (Illinois) on the growth rate of mode `j` between two converged speeds:
+    /// the crossing, or `None` where the bracket closed on a jump of the track from one branch
+    /// to another instead of a root (its growth there is a thousand times more than the
+    /// bracket's slope allows at the crossing tolerance).
     fn refine(
         &self,
         j: usize,
         a: (f64, &SpeedPoint),
         b: (f64, &SpeedPoint),
-    ) -> Result<(f64, SpeedPoint)> {
-        let growth = |p: &SpeedPoint| p.modes[j].eigenvalue.re;
+    ) -> Result<Option<(f64, SpeedPoint)>> {
         let start = a.1.clone();
         let eval = |v: f64, near: &SpeedPoint| {
             let p = self.point_at(v, near, Some(j))?;
-            Ok((growth(&p), p))
+            Ok((growth(&p, j), p))
         };
         let small = |p: &SpeedPoint, g: f64| g.abs() <= 1e-13 * p.modes[j].eigenvalue.norm();
-        let bracket = ((a.0, growth(a.1)), (b.0, growth(b.1)));
+        let bracket = ((a.0, growth(a.1, j)), (b.0, growth(b.1, j)));
         let tol = self.settings.crossing_tolerance;
-        illinois(
+        let (v, p) = illinois(
             bracket.0,
             bracket.1,
             start,
@@ -1287,8 +1306,58 @@ impl Sweep<'_> {
             "stability crossing",
             eval,
             small,
-        )
+        )?;
+        let slope = (bracket.1 .1 - bracket.0 .1).abs() / (b.0 - a.0);
+        let g = growth(&p, j);
+        Ok((small(&p, g) || g.abs() <= 1e3 * slope * tol * v).then_some((v, p)))
     }
+
+    /// The crossing of mode `j`'s growth rate between two converged speeds whose signs differ
+    /// ([`Self::refine`]). Where the bracket closes on a jump between branches (two modes close
+    /// in shape, or a coarse sweep step), the branch that the track follows at `a` is continued
+    /// in eight steps toward `b`, and if it keeps its sign, the branch it follows at `b` back
+    /// toward `a`, and the crossing refined in the step where the sign changes. `None`: neither
+    /// branch crosses between the two speeds (the sign changed by the jump alone).
+    fn crossing(
+        &self,
+        j: usize,
+        a: (f64, &SpeedPoint),
+        b: (f64, &SpeedPoint),
+    ) -> Result<Option<(f64, SpeedPoint)>> {
+        if let Some(c) = self.refine(j, a, b)? {
+            return Ok(Some(c));
+        }
+        const STEPS: usize = 8;
+        for (from, to) in [(a, b), (b, a)] {
+            let mut last = (from.0, from.1.clone());
+            for i in 1..=STEPS {
+                let v = from.0 + (to.0 - from.0) * i as f64 / STEPS as f64;
+                let p = self.point_at(v, &last.1, Some(j))?;
+                if (growth(&p, j) < 0.0) != (growth(&last.1, j) < 0.0) {
+                    let ((va, pa), (vb, pb)) = if from.0 < to.0 {
+                        ((last.0, &last.1), (v, &p))
+                    } else {
+                        ((v, &p), (last.0, &last.1))
+                    };
+                    return match self.refine(j, (va, pa), (vb, pb))? {
+                        Some(c) => Ok(Some(c)),
+                        None => Err(AeroelasticError::NoConvergence {
+                            analysis: "stability crossing (the track jumps between branches)",
+                            iterations: STEPS,
+                            residual: vb - va,
+                        }),
+                    };
+                }
+                last = (v, p);
+            }
+        }
+        Ok(None)
+    }
+}
+
+/// Growth rate Re s of mode `j` at `p` \[1/s\].
+fn growth(p: &SpeedPoint, j: usize) -> f64 {
+    p.modes[j].eigenvalue.re
 }
 
 /// Regula falsi with the Illinois modification on a function of speed, between `a` and `b`
@@ -1432,6 +1501,7 @@ pub fn flutter_sweep(
     let mut failures = Vec::new();
     let mut crossings = Vec::new();
     let mut flutter_mode: Option<ModeShape> = None;
+    let mut unstable_at_start = Vec::new();
     let mut last: Option<(f64, SpeedPoint)> = None;
     // The last speed whose static determinant is known, with it and the state: a speed whose
     // determinant failed does not break the bracket.
@@ -1478,6 +1548,14 @@ pub fn flutter_sweep(
             let t = &mut modes[j];
             if last.is_none() {
                 t.vacuum_frequency_rad_s = p.vacuum_rad_s[j];
+                if md.eigenvalue.re > 0.0 && !round_off_growth(md.eigenvalue) {
+                    unstable_at_start.push(UnstableAtStart {
+                        mode: j,
+                        speed_m_s: v,
+                        frequency_rad_s: md.frequency_rad_s(),
+                        damping_ratio: md.damping_ratio(),
+                    });
+                }
             }
             t.frequency_rad_s[k] = Some(md.frequency_rad_s());
             t.damping_ratio[k] = Some(md.damping_ratio());
@@ -1486,29 +1564,28 @@ pub fn flutter_sweep(
         if let Some((v0, p0)) = &last {
             for j in 0..nm {
                 let (g0, g1) = (p0.modes[j].eigenvalue, p.modes[j].eigenvalue);
-                // Undamped modes that the air does not touch (in-plane bending of a flat wing)
-                // sit at round-off: a sign change there is no crossing.
-                let noise = |g: c64| g.re.abs() <= 1e-9 * g.norm();
                 // A track real at both ends can only cross at s = 0: the static determinant's.
                 let real = |g: c64| nearly_real(g, p.vacuum_rad_s[j]);
                 if (g0.re < 0.0) == (g1.re < 0.0)
-                    || noise(g0)
-                    || noise(g1)
+                    || round_off_growth(g0)
+                    || round_off_growth(g1)
                     || (real(g0) && real(g1))
                 {
                     continue;
                 }
                 let (g0, g1) = (g0.re, g1.re);
                 let tr = std::time::Instant::now();
-                let refined = sweep.refine(j, (*v0, p0), (v, &p));
+                let refined = sweep.crossing(j, (*v0, p0), (v, &p));
                 crossings_s += tr.elapsed().as_secs_f64();
                 match refined {
+                    Ok(None) => {}
                     // Divergence comes from the static determinant alone: a track whose growth
                     // rate changes sign at zero frequency without a real root passing through
                     // s = 0 has hopped to another root (on the Goland wing the overdamped
                     // bending branch lands on the diverged root far above the divergence speed).
-                    Ok((_, pc)) if nearly_real(pc.modes[j].eigenvalue, pc.vacuum_rad_s[j]) => {}
-                    Ok((vc, pc)) => {
+                    Ok(Some((_, pc)))
+                        if nearly_real(pc.modes[j].eigenvalue, pc.vacuum_rad_s[j]) => {}
+                    Ok(Some((vc, pc))) => {
                         let md = &pc.modes[j];
                         let onset = g1 > g0;
                         let lower = flutter_mode.as_ref().is_none_or(|m| vc < m.speed_m_s);
@@ -1579,6 +1656,13 @@ pub fn flutter_sweep(
         crossings,
         failures,
         flutter_mode,
+        unstable_at_start,
         timing,
     })
+}
+
+/// Whether the growth rate of `s` is round-off: undamped modes that the air does not touch
+/// (in-plane bending of a flat wing) sit there, and a sign change there is no crossing.
+fn round_off_growth(s: c64) -> bool {
+    s.re.abs() <= 1e-9 * s.norm()
 }

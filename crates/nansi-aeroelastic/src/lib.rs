@@ -62,7 +62,7 @@ pub use dynamics::{
 pub use error::{AeroelasticError, Result};
 pub use flutter::{
     flutter_sweep, CoupledLinearisation, Crossing, CrossingKind, FlutterResult, FlutterSettings,
-    ModalBasis, ModeShape, SpeedFailure, SweepTiming, TrackedMode,
+    ModalBasis, ModeShape, SpeedFailure, SweepTiming, TrackedMode, UnstableAtStart,
 };
 pub use map::{AeroMap, ChordDirection, SpanFunction, WingSpec};
 pub use model::AeroelasticModel;

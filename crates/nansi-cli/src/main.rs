@@ -436,8 +436,13 @@ fn grid_sweep(
     let n = grid::product(&axes).len();
     let mut first_failure: Option<String> = None;
     let counts = grid::sweep(&c, &axes, kind, out, options, |row| {
-        if row.status == PointStatus::Failed && first_failure.is_none() {
-            first_failure = Some(format!("point {}: {}", row.point + 1, row.error));
+        if row.status != PointStatus::Ok && first_failure.is_none() {
+            first_failure = Some(format!(
+                "point {} {}: {}",
+                row.point + 1,
+                row.status.as_str(),
+                row.error
+            ));
         }
         let values: Vec<String> = axes
             .iter()
@@ -446,7 +451,7 @@ fn grid_sweep(
             .collect();
         let what = match row.status {
             PointStatus::Failed => format!("failed: {}", row.error),
-            PointStatus::Stopped => "stopped early".into(),
+            PointStatus::Stopped => format!("stopped early: {}", row.error),
             PointStatus::Ok => "ok".into(),
         };
         if !json {
@@ -460,21 +465,24 @@ fn grid_sweep(
         say!("{}", serde_json::to_string(&v)?);
     } else {
         say!(
-            "{} points: {} computed, {} already done, {} failed; results in {}",
+            "{} points: {} computed, {} already done, {} failed, {} stopped early; results in {}",
             counts.points,
             counts.computed,
             counts.skipped,
             counts.failed,
+            counts.stopped,
             results.display()
         );
     }
     // The results are written, but the grid asked for was not covered: say so in the exit
-    // status (regression: a sweep whose every point failed exited 0).
+    // status, as the analysis alone would (regressions: a sweep whose every point failed
+    // exited 0, and so did one whose runs diverged or whose flutter sweeps lost speeds).
     if let Some(first) = first_failure {
         anyhow::bail!(
-            "{} of {} points failed (their reasons are in {}; --retry-failed computes them again); first, {first}",
+            "{} of {} points failed and {} stopped early (their reasons are in {}; --retry-failed computes the failed ones again); first, {first}",
             counts.failed,
             counts.points,
+            counts.stopped,
             results.display(),
         );
     }
@@ -664,7 +672,19 @@ fn command(command: Command, quiet: bool, stop: Arc<AtomicBool>) -> Result<()> {
                     f.summary.flutter_frequency_rad_s,
                 ) {
                     (Some(s), Some(w)) => say!("flutter     {s:.3} m/s at {w:.3} rad/s"),
+                    _ if !f.summary.unstable_at_first_speed.is_empty() => {
+                        say!("flutter     below the range (unstable at its first speed)")
+                    }
                     _ => say!("flutter     none in the range"),
+                }
+                for u in &f.summary.unstable_at_first_speed {
+                    say!(
+                        "unstable    mode {} at the first speed, {:.3} m/s: {:.3} rad/s, damping ratio {:.4}; its onset lies below the range",
+                        u.mode,
+                        u.speed_m_s,
+                        u.frequency_rad_s,
+                        u.damping_ratio
+                    );
                 }
                 match f.summary.divergence_speed_m_s {
                     Some(s) => say!("divergence  {s:.3} m/s"),

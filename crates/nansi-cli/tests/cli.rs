@@ -1064,6 +1064,80 @@ fn a_sweep_with_failed_points_exits_with_one_naming_the_first() {
     assert_eq!(results.matches("failed").count(), 2, "{results}");
 }
 
+/// Regression (fuzzing): a `--set` sweep whose runs stopped before their last step (here: a
+/// step that did not converge, with `stop_on_nonconvergence`) recorded them as "stopped" with
+/// no reason and exited 0, where `nansi run` alone exits 1.
+#[test]
+fn a_sweep_whose_runs_stop_early_exits_with_one_and_gives_the_reason() {
+    let dir = temp("sweep-stopped");
+    let case = dir.join("small.toml");
+    std::fs::write(
+        &case,
+        r#"
+[case]
+name = "small"
+[beam]
+gravity = true
+[[beam.sections]]
+name = "s"
+gj_n_m2 = 1e5
+ei2_n_m2 = 1e6
+ei3_n_m2 = 1e7
+mu_kg_m = 5.0
+inertia_kg_m = [1.0, 0.1, 0.9]
+[[beam.segments]]
+length_m = 10.0
+elements = 6
+section = "s"
+[aero]
+chord_m = 1.0
+reference_axis_chord_fraction = 0.25
+chordwise_panels = 2
+symmetry = true
+[flow]
+speed_m_s = 20.0
+alpha_deg = 4.0
+[wake]
+model = "free"
+max_rows = 20
+[dynamics]
+dt_chords = 0.5
+steps = 20
+[coupling]
+stop_on_nonconvergence = true
+max_subiterations = 3
+"#,
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let (code, _, err) = nansi(&[
+        "sweep",
+        case.to_str().unwrap(),
+        "--set",
+        "flow.speed_m_s=10,20",
+        "--analysis",
+        "run",
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("2 stopped early") && err.contains("did not converge"),
+        "{err}"
+    );
+    let results = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let stopped: Vec<&str> = results
+        .lines()
+        .filter(|l| l.contains(",stopped,"))
+        .collect();
+    assert_eq!(stopped.len(), 2, "{results}");
+    assert!(
+        stopped.iter().all(|l| l.contains("did not converge")),
+        "{results}"
+    );
+}
+
 /// Regressions found by fuzzing the command line: each bad input ends with one line that names
 /// the flag or the cause, and the cause once.
 /// * `--out` naming an existing file printed "File exists" twice (an error quoting its source);

@@ -49,6 +49,19 @@ pub struct FailedSpeed {
     pub reason: String,
 }
 
+/// A mode already unstable at the first speed that converged: its onset lies below the range.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct UnstableMode {
+    /// Index of the tracked mode.
+    pub mode: usize,
+    /// That first speed [m/s].
+    pub speed_m_s: f64,
+    /// Its frequency there [rad/s] (about 0: a real root, diverged below the range).
+    pub frequency_rad_s: f64,
+    /// Its damping ratio there (negative).
+    pub damping_ratio: f64,
+}
+
 /// What `nansi flutter --json` prints.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FlutterSummary {
@@ -68,6 +81,9 @@ pub struct FlutterSummary {
     pub modes: Vec<ModeTrack>,
     /// Every crossing, by speed.
     pub crossings: Vec<CrossingSummary>,
+    /// Modes unstable already at the first speed that converged: their onset lies below the
+    /// range, which no crossing (and no `flutter_speed_m_s`) reports.
+    pub unstable_at_first_speed: Vec<UnstableMode>,
     /// Speeds that failed, with the reason; the sweep went on without them. Also a speed whose
     /// divergence check or crossing refinement failed (the reason says which).
     pub failures: Vec<FailedSpeed>,
@@ -176,6 +192,16 @@ pub fn flutter(case: &Case, speeds: Option<&str>) -> Result<Flutter> {
                 mode: c.mode,
                 speed_m_s: c.speed_m_s,
                 frequency_rad_s: c.frequency_rad_s,
+            })
+            .collect(),
+        unstable_at_first_speed: r
+            .unstable_at_start
+            .iter()
+            .map(|u| UnstableMode {
+                mode: u.mode,
+                speed_m_s: u.speed_m_s,
+                frequency_rad_s: u.frequency_rad_s,
+                damping_ratio: u.damping_ratio,
             })
             .collect(),
         failures: r

@@ -36,7 +36,8 @@ pub enum PointAnalysis {
     Run,
     /// `nansi flutter` over the case's `[flutter] speeds_m_s`: how the flutter and divergence
     /// speeds move with load, angle, mass or stiffness. A point with a failed speed is
-    /// "stopped", its crossings those of the speeds that were solved.
+    /// "stopped" (the reason in its `error` column), its crossings those of the speeds that were
+    /// solved.
     Flutter,
 }
 
@@ -139,8 +140,9 @@ pub fn point_case(base: &Case, point: &Point) -> std::result::Result<Case, CaseE
 pub struct PointOutcome {
     /// The analysis's `--json` summary.
     pub summary: serde_json::Value,
-    /// A run stopped before its last step (the summary says why); other analyses: `true`.
-    pub completed: bool,
+    /// Why a run stopped before its last step, or why a flutter sweep left out speeds (the
+    /// command alone would exit 1 for either); `None`: the analysis finished.
+    pub stopped: Option<String>,
     /// Warnings of the analysis.
     pub warnings: Vec<Warning>,
 }
@@ -151,7 +153,7 @@ pub fn run_point(case: &Case, analysis: PointAnalysis, dir: Option<&Path>) -> Re
     let json = |v: &dyn erased::Summary| v.to_json();
     let outcome = |summary, warnings: &[Warning]| PointOutcome {
         summary,
-        completed: true,
+        stopped: None,
         warnings: warnings.to_vec(),
     };
     let summary_only = |summary: &serde_json::Value| -> Result<()> {
@@ -198,7 +200,7 @@ pub fn run_point(case: &Case, analysis: PointAnalysis, dir: Option<&Path>) -> Re
             };
             Ok(PointOutcome {
                 summary: json(&r.summary),
-                completed: r.stop.completed,
+                stopped: (!r.stop.completed).then(|| r.stop.reason.clone()),
                 warnings: r.warnings,
             })
         }
@@ -209,7 +211,15 @@ pub fn run_point(case: &Case, analysis: PointAnalysis, dir: Option<&Path>) -> Re
             }
             Ok(PointOutcome {
                 summary: json(&f.summary),
-                completed: f.summary.failures.is_empty(),
+                stopped: f.summary.failures.first().map(|first| {
+                    format!(
+                        "{} of {} speeds failed; first at {} m/s: {}",
+                        f.summary.failures.len(),
+                        f.summary.speeds_m_s.len(),
+                        first.speed_m_s,
+                        first.reason
+                    )
+                }),
                 warnings: Vec::new(),
             })
         }
@@ -280,14 +290,16 @@ pub fn value_text(v: &toml::Value) -> String {
 pub enum PointStatus {
     /// The analysis finished.
     Ok,
-    /// A run stopped before its last step; its results so far are recorded.
+    /// A run stopped before its last step, or a flutter sweep left out speeds; its results so
+    /// far are recorded, the reason in the `error` column.
     Stopped,
     /// The analysis gave an error (recorded in the `error` column).
     Failed,
 }
 
 impl PointStatus {
-    fn as_str(self) -> &'static str {
+    /// The word in results.csv's `status` column.
+    pub fn as_str(self) -> &'static str {
         match self {
             Self::Ok => "ok",
             Self::Stopped => "stopped",
@@ -305,7 +317,7 @@ pub struct ResultRow {
     pub inputs: Vec<String>,
     /// How it ended.
     pub status: PointStatus,
-    /// The error of a failed point (empty otherwise).
+    /// The error of a failed point, or why a stopped one stopped (empty otherwise).
     pub error: String,
     /// The scalar results (see [`scalars`]).
     pub results: Vec<(String, String)>,
@@ -324,12 +336,11 @@ impl ResultRow {
     pub fn new(point: usize, inputs: Vec<String>, outcome: &Result<PointOutcome>) -> Self {
         let (status, error, results) = match outcome {
             Ok(o) => (
-                if o.completed {
-                    PointStatus::Ok
-                } else {
-                    PointStatus::Stopped
+                match o.stopped {
+                    None => PointStatus::Ok,
+                    Some(_) => PointStatus::Stopped,
                 },
-                String::new(),
+                o.stopped.clone().unwrap_or_default(),
                 scalars(&o.summary),
             ),
             Err(e) => (PointStatus::Failed, e.to_string(), Vec::new()),
@@ -554,6 +565,9 @@ pub struct SweepCounts {
     pub skipped: usize,
     /// Points that failed (this call).
     pub failed: usize,
+    /// Points that stopped early (this call): runs that ended before their last step, flutter
+    /// sweeps that left out speeds.
+    pub stopped: usize,
 }
 
 /// How [`sweep`] schedules the points.
@@ -638,6 +652,7 @@ pub fn sweep(
         for row in rx {
             counts.computed += 1;
             counts.failed += usize::from(row.status == PointStatus::Failed);
+            counts.stopped += usize::from(row.status == PointStatus::Stopped);
             table.record(row.clone())?;
             on_row(&row);
         }
