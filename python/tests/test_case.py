@@ -97,6 +97,29 @@ def test_zero_threads_is_an_error_naming_it():
         nansi.Case.example("goland-beam").modes(threads=0)
 
 
+@pytest.mark.parametrize("threads", [-1, 100_000])
+def test_negative_or_huge_thread_counts_are_errors_naming_them(threads):
+    # Regressions found by fuzzing: -1 leaked an OverflowError, 1e5 started 1e5 OS threads
+    # (minutes) where the CLI refuses more than 1024.
+    with pytest.raises(nansi.CaseError, match="threads"):
+        nansi.Case.example("rect-ar8").check(threads=threads)
+
+
+def test_a_value_that_holds_itself_is_an_error_not_a_crash():
+    # Regression found by fuzzing: the conversion to TOML recursed until the native stack
+    # overflowed and the interpreter died (segfault).
+    case = nansi.Case.example("goland-beam")
+    cycle = []
+    cycle.append(cycle)
+    with pytest.raises(nansi.CaseError, match="nested"):
+        case["beam.root_m"] = cycle
+    deep = 1.0
+    for _ in range(20_000):
+        deep = [deep]
+    with pytest.raises(nansi.CaseError, match="nested"):
+        nansi.Case.from_dict({"beam": {"root_m": deep}})
+
+
 def test_turbulence_keys_through_item_access():
     case = nansi.Case.example("hale-turbulence")
     assert case["turbulence.sigma_m_s"] == [0.472, 0.472, 0.472]

@@ -304,15 +304,13 @@ fn one_line(e: &anyhow::Error) -> String {
 }
 
 /// Most threads (`--threads`) and sweep points at once (`--jobs`) the CLI starts.
-const MAX_THREADS: usize = 1024;
+const MAX_THREADS: usize = analysis::MAX_THREADS;
 
 fn run(stop: Arc<AtomicBool>) -> Result<()> {
     let cli = Cli::parse();
     let threads = cli.threads;
     match threads {
         Some(0) => anyhow::bail!("--threads: must be ≥ 1"),
-        // Each thread is an OS thread with its own stack: 1e5 of them took minutes to start
-        // before any work (regression found by fuzzing).
         Some(n) if n > MAX_THREADS => anyhow::bail!(
             "--threads: at most {MAX_THREADS}, got {n} (this machine runs {} at once)",
             std::thread::available_parallelism().map_or(1, |p| p.get())

@@ -64,15 +64,20 @@ fn case_err(e: LibCaseError) -> PyErr {
 /// Runs `f` without the GIL; a panic inside becomes a `NansiError`.
 fn solve<R: Send>(
     py: Python<'_>,
-    threads: Option<usize>,
+    threads: Option<i64>,
     f: impl FnOnce() -> nansi::Result<R> + Send,
 ) -> PyResult<R> {
-    if threads == Some(0) {
-        return Err(case_err(LibCaseError::Invalid {
-            field: "threads".into(),
-            reason: "must be ≥ 1".into(),
-        }));
-    }
+    // A pool of 1e5 threads took minutes to start, and a negative count leaked an
+    // OverflowError (regressions found by fuzzing).
+    let threads = match threads {
+        Some(n) if n < 1 || n as u64 > analysis::MAX_THREADS as u64 => {
+            return Err(case_err(LibCaseError::Invalid {
+                field: "threads".into(),
+                reason: format!("must be 1 to {}, got {n}", analysis::MAX_THREADS),
+            }))
+        }
+        n => n.map(|n| n as usize),
+    };
     py.detach(|| {
         catch_unwind(AssertUnwindSafe(|| {
             analysis::with_threads(threads, f).and_then(|r| r)
@@ -85,7 +90,7 @@ fn solve<R: Send>(
 /// [`solve`] of an analysis that writes its CLI output folder when `out` is given.
 fn solve_writing<R: Send>(
     py: Python<'_>,
-    threads: Option<usize>,
+    threads: Option<i64>,
     out: Option<PathBuf>,
     compute: impl FnOnce() -> nansi::Result<R> + Send,
     write: impl FnOnce(&R, &std::path::Path) -> nansi::Result<()> + Send,
@@ -111,14 +116,29 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 
 // ---------------------------------------------------------------- conversions
 
+/// Deepest nesting of lists and dicts [`to_toml`] converts: a case needs four levels, and a
+/// list that holds itself recursed until the native stack overflowed (a segfault, found by
+/// fuzzing).
+const MAX_DEPTH: usize = 64;
+
 /// A Python value (bool, int, float, str, list, tuple, dict, numpy scalar) as TOML.
 fn to_toml(v: &Bound<'_, PyAny>, path: &str) -> PyResult<toml::Value> {
+    to_toml_at(v, path, 0)
+}
+
+/// [`to_toml`] of a value nested `depth` lists or dicts deep.
+fn to_toml_at(v: &Bound<'_, PyAny>, path: &str, depth: usize) -> PyResult<toml::Value> {
     let bad = |what: &str| {
         case_err(LibCaseError::Invalid {
             field: path.to_string(),
             reason: format!("cannot be set to {what}"),
         })
     };
+    if depth > MAX_DEPTH {
+        return Err(bad(&format!(
+            "lists or dicts nested more than {MAX_DEPTH} deep (or one that holds itself)"
+        )));
+    }
     Ok(if v.is_instance_of::<PyBool>() {
         toml::Value::Boolean(v.extract()?)
     } else if v.is_instance_of::<PyInt>() {
@@ -134,7 +154,7 @@ fn to_toml(v: &Bound<'_, PyAny>, path: &str) -> PyResult<toml::Value> {
                 .extract()
                 .map_err(|_| bad("a dict with a key that is not a str"))?;
             let sub = format!("{path}.{k}");
-            t.insert(k, to_toml(&x, sub.trim_start_matches('.'))?);
+            t.insert(k, to_toml_at(&x, sub.trim_start_matches('.'), depth + 1)?);
         }
         toml::Value::Table(t)
     } else if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
@@ -143,7 +163,7 @@ fn to_toml(v: &Bound<'_, PyAny>, path: &str) -> PyResult<toml::Value> {
             items
                 .iter()
                 .enumerate()
-                .map(|(i, x)| to_toml(x, &format!("{path}[{i}]")))
+                .map(|(i, x)| to_toml_at(x, &format!("{path}[{i}]"), depth + 1))
                 .collect::<PyResult<_>>()?,
         )
     } else if let Ok(x) = v.extract::<i64>() {
@@ -391,13 +411,13 @@ impl PyCase {
     }
 
     #[pyo3(signature = (threads=None))]
-    fn check<'py>(&self, py: Python<'py>, threads: Option<usize>) -> PyResult<Bound<'py, PyAny>> {
+    fn check<'py>(&self, py: Python<'py>, threads: Option<i64>) -> PyResult<Bound<'py, PyAny>> {
         let r = solve(py, threads, || check::check(&self.case))?;
         summary_to_py(py, &r)
     }
 
     #[pyo3(signature = (threads=None))]
-    fn modes<'py>(&self, py: Python<'py>, threads: Option<usize>) -> PyResult<Bound<'py, PyDict>> {
+    fn modes<'py>(&self, py: Python<'py>, threads: Option<i64>) -> PyResult<Bound<'py, PyDict>> {
         let r = solve(py, threads, || modes::modes_of(&self.case))?;
         let d = PyDict::new(py);
         d.set_item("summary", summary_to_py(py, &r)?)?;
@@ -416,7 +436,7 @@ impl PyCase {
         &self,
         py: Python<'py>,
         out: Option<PathBuf>,
-        threads: Option<usize>,
+        threads: Option<i64>,
         overwrite: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
         let r = solve_writing(
@@ -468,7 +488,7 @@ impl PyCase {
         &self,
         py: Python<'py>,
         out: Option<PathBuf>,
-        threads: Option<usize>,
+        threads: Option<i64>,
         overwrite: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
         let compute = || trim::trim(&self.case);
@@ -492,7 +512,7 @@ impl PyCase {
         py: Python<'py>,
         speeds: Option<String>,
         out: Option<PathBuf>,
-        threads: Option<usize>,
+        threads: Option<i64>,
         overwrite: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
         let compute = || flutter::flutter(&self.case, speeds.as_deref());
@@ -525,7 +545,7 @@ impl PyCase {
         py: Python<'py>,
         alpha_deg: Vec<f64>,
         out: Option<PathBuf>,
-        threads: Option<usize>,
+        threads: Option<i64>,
         overwrite: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
         let r = solve_writing(
@@ -554,7 +574,7 @@ impl PyCase {
         py: Python<'py>,
         out: Option<PathBuf>,
         progress: Option<Py<PyAny>>,
-        threads: Option<usize>,
+        threads: Option<i64>,
         overwrite: bool,
         resume: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
@@ -691,7 +711,7 @@ fn run_point<'py>(
     overrides: &Bound<'py, PyList>,
     analysis: &str,
     out: Option<PathBuf>,
-    threads: usize,
+    threads: i64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let kind: PointAnalysis = analysis.parse().map_err(case_err)?;
     let mut values = Vec::new();

@@ -42,6 +42,16 @@ pub enum Error {
     /// A run's checkpoint could not be written or read, or is not of this case.
     #[error("checkpoint: {0}")]
     Checkpoint(String),
+    /// A flutter sweep found the modes at none of its speeds.
+    #[error("flutter: every one of the {speeds} speeds failed; first at {first_speed_m_s} m/s: {reason}")]
+    NoSpeed {
+        /// Speeds of the sweep.
+        speeds: usize,
+        /// The first speed that failed [m/s].
+        first_speed_m_s: f64,
+        /// Why it failed.
+        reason: String,
+    },
     /// The thread pool could not be built.
     #[error("thread pool: {0}")]
     Threads(String),

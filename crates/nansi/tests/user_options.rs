@@ -97,3 +97,27 @@ fn steady_analyses_refuse_the_circulation_stall_mode() {
     let e = trim::trim(&hale).err().unwrap().to_string();
     assert!(e.starts_with("stall.mode: "), "{e}");
 }
+
+/// Regressions found by fuzzing the Python layer, whose calls reach the library without the
+/// command line's checks: a lift curve at 1e300 degrees gave a lift coefficient, a pool of
+/// 1e5 threads took minutes to start, and a flutter sweep whose every speed failed returned
+/// NaN tracks and no crossing, which reads as "stable over the range".
+#[test]
+fn library_calls_refuse_what_the_command_line_refuses() {
+    let rigid = example("rect-ar8");
+    for a in [1e300, 100.0, f64::NAN] {
+        let e = sweep::lift_curve(&rigid, &[a]).unwrap_err().to_string();
+        assert!(e.starts_with("--alpha-deg"), "{e}");
+    }
+    let many = vec![1.0; 10_001];
+    assert!(sweep::lift_curve(&rigid, &many).is_err());
+    let e = nansi::analysis::with_threads(Some(100_000), || ()).unwrap_err();
+    assert!(e.to_string().contains("1 to 1024"), "{e}");
+    let mut soft = example("hale-flutter");
+    soft.set("beam.sections[0].gj_n_m2", 1.0).unwrap();
+    let e = nansi::analysis::flutter::flutter(&soft, Some("9:13:2"))
+        .err()
+        .expect("every speed fails")
+        .to_string();
+    assert!(e.contains("every one of the 3 speeds failed"), "{e}");
+}

@@ -163,6 +163,20 @@ pub fn flutter(case: &Case, speeds: Option<&str>) -> Result<Flutter> {
         ..FlutterSettings::default()
     };
     let r = flutter_sweep(&m, &settings)?;
+    // Nothing to report but the failures: an error, as the command's exit status has it
+    // (regression: Python returned a result of NaN tracks and no crossing, which reads as
+    // "stable over the range").
+    let found = r
+        .modes
+        .iter()
+        .any(|t| t.frequency_rad_s.iter().any(Option::is_some));
+    if let (false, Some(first)) = (found, r.failures.first()) {
+        return Err(crate::Error::NoSpeed {
+            speeds: r.speeds_m_s.len(),
+            first_speed_m_s: first.speed_m_s,
+            reason: first.reason.clone(),
+        });
+    }
     let kind = |k: CrossingKind| match k {
         CrossingKind::Flutter => "flutter",
         CrossingKind::Divergence => "divergence",

@@ -39,12 +39,20 @@ pub(crate) fn steady_stall_mode(case: &Case, analysis: &str) -> Result<()> {
     Ok(())
 }
 
-/// Runs `f` on a thread pool of `threads` threads (`None`: rayon's global pool, one thread per
-/// core). The vortex-lattice kernels parallelise with rayon, so this bounds them; a sweep that
-/// runs several points at once gives each a share of the cores this way.
+/// Most threads a pool of [`with_threads`] takes. Each is an OS thread with its own stack:
+/// 1e5 of them took minutes to start before any work (regression found by fuzzing).
+pub const MAX_THREADS: usize = 1024;
+
+/// Runs `f` on a thread pool of `threads` threads, 1 to [`MAX_THREADS`] (`None`: rayon's
+/// global pool, one thread per core). The vortex-lattice kernels parallelise with rayon, so
+/// this bounds them; a sweep that runs several points at once gives each a share of the cores
+/// this way.
 pub fn with_threads<R: Send>(threads: Option<usize>, f: impl FnOnce() -> R + Send) -> Result<R> {
     match threads {
         None => Ok(f()),
+        Some(n) if n == 0 || n > MAX_THREADS => Err(Error::Threads(format!(
+            "threads: 1 to {MAX_THREADS}, got {n}"
+        ))),
         Some(n) => {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(n)

@@ -51,6 +51,20 @@ pub fn lift_curve(case: &Case, alphas_deg: &[f64]) -> Result<LiftCurve> {
         .into());
     }
     super::steady_stall_mode(case, "the steady lift curve")?;
+    // The range and count a case's angle and the command line's range get (regression: 1e300
+    // degrees gave a lift coefficient through the library and Python).
+    if alphas_deg.len() > MAX_VALUES {
+        return Err(invalid(
+            "--alpha-deg",
+            format!("more than {MAX_VALUES} values, got {}", alphas_deg.len()),
+        )
+        .into());
+    }
+    if let Some(r) = crate::case::ranges::range_of("flow.alpha_deg") {
+        alphas_deg
+            .iter()
+            .try_for_each(|a| r.check("--alpha-deg", *a))?;
+    }
     check_memory(case, Analysis::Static)?;
     let base = aero_setup(case)?;
     let bad_alpha = |e: nansi_uvlm::UvlmError| invalid("--alpha-deg", e.to_string());
@@ -101,6 +115,9 @@ pub fn lift_curve(case: &Case, alphas_deg: &[f64]) -> Result<LiftCurve> {
     Ok(out)
 }
 
+/// Most values of a range or a list of angles.
+const MAX_VALUES: usize = 10_000;
+
 /// Parses `START:STOP:STEP` into the values, both ends included; `flag` names the option in
 /// errors.
 pub fn parse_range(text: &str, flag: &str) -> std::result::Result<Vec<f64>, CaseError> {
@@ -118,8 +135,8 @@ pub fn parse_range(text: &str, flag: &str) -> std::result::Result<Vec<f64>, Case
         return Err(invalid(flag, "STEP must be > 0 and STOP ≥ START"));
     }
     let n = ((b - a) / h + 1e-9).floor();
-    if n >= 10_000.0 {
-        return Err(invalid(flag, "more than 10000 values"));
+    if n >= MAX_VALUES as f64 {
+        return Err(invalid(flag, format!("more than {MAX_VALUES} values")));
     }
     Ok((0..=n as usize).map(|k| a + k as f64 * h).collect())
 }
