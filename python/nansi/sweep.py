@@ -184,7 +184,7 @@ def sweep(
     table = None
     if out_s is not None:
         os.makedirs(out_s, exist_ok=True)
-        table = _nansi.ResultsTable(os.path.join(out_s, "results.csv"), paths)
+        table = _nansi.ResultsTable(os.path.join(out_s, "results.csv"), paths, case._case, analysis)
     texts = [_nansi.point_texts(list(p)) for p in points]
     todo = [k for k in range(len(points))
             if table is None or not table.is_done(k, texts[k], retry_failed)]

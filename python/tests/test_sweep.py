@@ -127,6 +127,12 @@ def test_a_table_of_another_sweep_is_refused(tmp):
         nansi.sweep(tiny_gust(), {"flow.speed_m_s": [2.0]}, "run", executor="serial", out=tmp / "x")
     with pytest.raises(nansi.NansiError, match="point 0 was computed with"):
         nansi.sweep(tiny_gust(), {"gust.length_chords": [3.0]}, "run", executor="serial", out=tmp / "x")
+    # Regression (fuzzing): a changed base case or analysis took the old rows as done.
+    fewer_steps = tiny_gust(steps=20)
+    with pytest.raises(nansi.NansiError, match="another analysis, case or data file"):
+        nansi.sweep(fewer_steps, {"gust.length_chords": [2.0]}, "run", executor="serial", out=tmp / "x")
+    with pytest.raises(nansi.NansiError, match="another analysis, case or data file"):
+        nansi.sweep(tiny_gust(), {"gust.length_chords": [2.0]}, "check", executor="serial", out=tmp / "x")
 
 
 def test_cli_sweep_set_writes_the_same_table(serial, tmp):

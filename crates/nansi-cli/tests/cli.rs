@@ -1064,6 +1064,43 @@ fn a_sweep_with_failed_points_exits_with_one_naming_the_first() {
     assert_eq!(results.matches("failed").count(), 2, "{results}");
 }
 
+/// Regression (fuzzing): a `--set` sweep started again into its folder after the case file
+/// or the analysis changed took the old rows as done (a results.csv of two wings, or static
+/// results for a trim sweep) and exited 0.
+#[test]
+fn a_sweep_continued_with_another_case_or_analysis_is_refused() {
+    let dir = temp("sweep-changed");
+    let case = dir.join("ar8.toml");
+    let text = nansi::examples::example("rect-ar8").unwrap();
+    std::fs::write(&case, text).unwrap();
+    let out = dir.join("out");
+    let sweep = |analysis: &str, speeds: &str| {
+        nansi(&[
+            "sweep",
+            case.to_str().unwrap(),
+            "--set",
+            speeds,
+            "--analysis",
+            analysis,
+            "--out",
+            out.to_str().unwrap(),
+            "-q",
+        ])
+    };
+    let (code, _, err) = sweep("check", "flow.speed_m_s=10,20");
+    assert_eq!(code, 0, "{err}");
+    // The same sweep with one more point computes it alone.
+    let (code, _, err) = sweep("check", "flow.speed_m_s=10,20,30");
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = sweep("static", "flow.speed_m_s=10,20,30");
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("sweep-case.toml"), "{err}");
+    std::fs::write(&case, text.replace("alpha_deg = 5.0", "alpha_deg = 6.0")).unwrap();
+    let (code, _, err) = sweep("check", "flow.speed_m_s=10,20,30");
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("another analysis, case or data file"), "{err}");
+}
+
 /// Regression (fuzzing): a `--set` sweep whose runs stopped before their last step (here: a
 /// step that did not converge, with `stop_on_nonconvergence`) recorded them as "stopped" with
 /// no reason and exited 0, where `nansi run` alone exits 1.

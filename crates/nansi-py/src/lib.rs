@@ -762,10 +762,14 @@ struct PyResultsTable {
 
 #[pymethods]
 impl PyResultsTable {
+    /// The table at `path` of a sweep of `analysis` about `case` over the field paths
+    /// `inputs`.
     #[new]
-    fn new(path: PathBuf, inputs: Vec<String>) -> PyResult<Self> {
+    fn new(path: PathBuf, inputs: Vec<String>, case: &PyCase, analysis: &str) -> PyResult<Self> {
+        let kind: PointAnalysis = analysis.parse().map_err(case_err)?;
+        let identity = grid::sweep_identity(&case.case, kind).map_err(py_err)?;
         Ok(Self {
-            table: ResultsTable::open(&path, &inputs).map_err(py_err)?,
+            table: ResultsTable::open(&path, &inputs, &identity).map_err(py_err)?,
         })
     }
 

@@ -60,7 +60,7 @@ pub(crate) struct RunCounters {
 /// The state of a run after a step.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Checkpoint {
-    /// The case, as canonical TOML ([`crate::Case::to_toml`]).
+    /// The case, as canonical TOML with its data files ([`crate::Case::identity`]).
     case: String,
     /// Step just completed (from 1).
     pub step: usize,
@@ -107,11 +107,11 @@ impl Checkpoint {
 
     /// Refuses a checkpoint of another case.
     pub fn check_case(&self, case: &crate::Case) -> Result<()> {
-        if case.to_toml()? == self.case {
+        if case.identity()? == self.case {
             Ok(())
         } else {
             Err(bad(
-                "it belongs to another case (the case file changed since the run started); run without --resume to start again",
+                "it belongs to another case (the case file or a data file it reads changed since the run started); run without --resume to start again",
             ))
         }
     }

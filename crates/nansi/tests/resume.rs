@@ -144,6 +144,29 @@ fn another_case_or_a_corrupt_checkpoint_is_refused() {
     assert!(e.contains("corrupt"), "{e}");
 }
 
+/// Regression (fuzzing): a data file the case reads, edited between a run's interruption and
+/// its resume, was not noticed, and the history spliced the old gust's steps to the new one's.
+#[test]
+fn a_data_file_changed_since_the_checkpoint_is_refused() {
+    let dir = std::env::temp_dir().join(format!("nansi-resume-gust-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("g.csv"), "t,w\n0,0\n0.5,1\n1,0\n").unwrap();
+    let text = small_hale().to_toml().unwrap()
+        + "\n[gust]\nprofile = \"tabulated\"\nfile = \"g.csv\"\nabscissa = \"time\"\n";
+    let mut case = Case::from_toml(&text).unwrap();
+    case.base_dir = dir.clone();
+    let mut saver = SaveAt { at: 3, bytes: None };
+    run::run(&case, &mut saver).unwrap();
+    let checkpoint = Checkpoint::from_bytes(&saver.bytes.unwrap()).unwrap();
+    std::fs::write(dir.join("g.csv"), "t,w\n0,0\n0.5,2\n1,0\n").unwrap();
+    let e = run::resume(&case, &checkpoint, &mut Silent)
+        .err()
+        .expect("a changed gust file is refused")
+        .to_string();
+    assert!(e.contains("data file"), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn one_and_two_threads_give_the_same_history() {
     let case = small_hale();

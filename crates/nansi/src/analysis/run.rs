@@ -385,7 +385,7 @@ impl<'o> Recorder<'o> {
             range: PolarRangeCheck::default(),
             warned_nonconverged: false,
             observer,
-            case: case.to_toml()?,
+            case: case.identity()?,
             wall_before_s: 0.0,
             clock: std::time::Instant::now(),
         };

@@ -375,10 +375,46 @@ fn table_error(path: &Path, why: impl std::fmt::Display) -> Error {
     Error::Observer(format!("{}: {why}", path.display()))
 }
 
+/// The file beside results.csv that records what its sweep computes
+/// ([`sweep_identity`]): a sweep started again must compute the same.
+pub const SWEEP_CASE: &str = "sweep-case.toml";
+
+/// What the points of a sweep of `analysis` about `base` depend on besides their own values:
+/// the analysis and the base case with its data files ([`Case::identity`]).
+pub fn sweep_identity(base: &Case, analysis: PointAnalysis) -> Result<String> {
+    let name = serde_json::to_value(analysis)
+        .ok()
+        .and_then(|v| v.as_str().map(String::from))
+        .unwrap_or_default();
+    Ok(format!(
+        "# What this sweep computes: nansi sweep --analysis {name}, about this case.\n{}",
+        base.identity()?
+    ))
+}
+
 impl ResultsTable {
-    /// Opens the table at `path` for a sweep over the field paths `inputs`, reading the rows
-    /// already there (a sweep started again); a table of another sweep is an error.
-    pub fn open(path: &Path, inputs: &[String]) -> Result<Self> {
+    /// Opens the table at `path` for a sweep over the field paths `inputs` that computes
+    /// `identity` ([`sweep_identity`]), reading the rows already there (a sweep started
+    /// again); a table of another sweep is an error, and so is one whose [`SWEEP_CASE`] beside
+    /// it records another analysis, case or data file (regression: rows of another wing and
+    /// another analysis were taken as done).
+    pub fn open(path: &Path, inputs: &[String], identity: &str) -> Result<Self> {
+        let recorded = path.with_file_name(SWEEP_CASE);
+        if path.exists() {
+            // A sweep of an earlier version has no record: it is written below.
+            if let Ok(old) = std::fs::read_to_string(&recorded) {
+                if old != identity {
+                    return Err(table_error(
+                        path,
+                        format!(
+                            "written by a sweep of another analysis, case or data file ({} records what it computed): use another folder, or delete this one to start again",
+                            recorded.display()
+                        ),
+                    ));
+                }
+            }
+        }
+        std::fs::write(&recorded, identity).map_err(|e| table_error(&recorded, e))?;
         let mut t = Self {
             path: path.to_path_buf(),
             inputs: inputs.to_vec(),
@@ -614,7 +650,8 @@ pub fn sweep(
     let points = product(axes);
     std::fs::create_dir_all(out).map_err(|e| table_error(out, e))?;
     let inputs: Vec<String> = axes.iter().map(|a| a.path.clone()).collect();
-    let mut table = ResultsTable::open(&out.join("results.csv"), &inputs)?;
+    let identity = sweep_identity(base, analysis)?;
+    let mut table = ResultsTable::open(&out.join("results.csv"), &inputs, &identity)?;
     let texts = |p: &Point| p.iter().map(|(_, v)| value_text(v)).collect::<Vec<_>>();
     let mut todo = Vec::new();
     for (k, p) in points.iter().enumerate() {

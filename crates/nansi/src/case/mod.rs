@@ -210,6 +210,30 @@ impl Case {
         toml::to_string(self).map_err(|e| CaseError::Parse(format!("case to TOML: {e}")))
     }
 
+    /// What a result of this case depends on, as text: the canonical TOML
+    /// ([`Self::to_toml`]) and the contents of the data files it reads (a polar that is not a
+    /// shipped one, a tabulated gust), so that a run resumed or a sweep continued after one of
+    /// them changed is refused (regression: a gust file edited between a run's interruption
+    /// and its resume spliced two gusts into one history). A file that cannot be read is
+    /// named as such; the analysis reports it.
+    pub fn identity(&self) -> Result<String, CaseError> {
+        let mut text = self.to_toml()?;
+        let polar = self
+            .stall
+            .as_ref()
+            .map(|s| &s.polar)
+            .filter(|p| !crate::model::POLARS.iter().any(|q| q.0 == p.as_str()));
+        let gust = self.gust.as_ref().and_then(|g| g.file.as_ref());
+        for (key, file) in [("stall.polar", polar), ("gust.file", gust)] {
+            if let Some(f) = file {
+                let contents = std::fs::read_to_string(self.base_dir.join(f))
+                    .unwrap_or_else(|e| format!("(unreadable: {e})"));
+                text.push_str(&format!("\n# {key} = {f:?}:\n{contents}"));
+            }
+        }
+        Ok(text)
+    }
+
     /// The analysis family, from the tables present.
     pub fn family(&self) -> Result<Family, CaseError> {
         match (&self.beam, &self.aero) {

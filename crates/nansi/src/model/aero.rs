@@ -15,7 +15,7 @@ use std::sync::Arc;
 const NU_AIR: f64 = 1.46e-5;
 
 /// The shipped polars.
-const POLARS: &[(&str, &str, &str)] = &[
+pub(crate) const POLARS: &[(&str, &str, &str)] = &[
     (
         "naca0012-sheldahl",
         "data/naca0012_sheldahl_klimas_1981_cl_cd.csv",
