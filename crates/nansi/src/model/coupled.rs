@@ -152,8 +152,17 @@ pub fn reference_follows_deformation(case: &Case) -> bool {
 pub(crate) fn static_settings(case: &Case) -> StaticAeroSettings {
     let mut s = StaticAeroSettings::default();
     s.beam.load_steps = case.statics.load_steps;
+    // The structural solves inside the aeroelastic fixed point run a hundred times tighter than
+    // a beam alone (1e-12 at the default), so that their error stays below the fixed point's
+    // own; the key had been ignored on a wing on a beam (found by fuzzing: a very stiff beam
+    // stalled at 1.1e-12 with no way to loosen it).
+    s.beam.newton.tolerance = INNER_TOLERANCE * case.statics.tolerance;
     s
 }
+
+/// The structural Newton tolerance inside the aeroelastic fixed point, relative to
+/// `statics.tolerance`.
+const INNER_TOLERANCE: f64 = 1e-2;
 
 pub(crate) fn freestream(case: &Case, alpha_deg: f64) -> Result<Freestream, CaseError> {
     let f = flow_of(case)?;
