@@ -109,3 +109,28 @@ fn documented_ranges_are_the_code_s() {
         "docs/case-format.md ranges differ from the code: rerun with NANSI_BLESS=1"
     );
 }
+
+/// Regression (fuzzing the Python layer): a table given as a list was read by position when it
+/// came from a script (`flow = [20.0, 3.0]` became speed and angle), where the file form
+/// refuses it; so was a fixed-size value from a longer list.
+#[test]
+fn a_table_given_as_a_list_is_refused_from_a_script_as_from_a_file() {
+    let text = nansi::examples::example("rect-ar8").unwrap();
+    let mut value: toml::Value = toml::from_str(text).unwrap();
+    value["flow"] = toml::Value::try_from(vec![20.0, 3.0]).unwrap();
+    let e = Case::from_value(value).unwrap_err().to_string();
+    assert!(e.starts_with("flow") && e.contains("table"), "{e}");
+    let mut case = Case::from_toml(text).unwrap();
+    let e = case.set("flow", vec![20.0, 3.0]).unwrap_err().to_string();
+    assert!(e.starts_with("flow") && e.contains("table"), "{e}");
+    let e = case
+        .set("aero.moment_point_m", vec![0.0, 0.0, 0.0, 1.0])
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("aero.moment_point_m"), "{e}");
+    assert_eq!(
+        case,
+        Case::from_toml(text).unwrap(),
+        "a failed set leaves the case"
+    );
+}

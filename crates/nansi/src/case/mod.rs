@@ -184,16 +184,25 @@ impl Case {
         let de = toml::Deserializer::parse(text).map_err(syntax)?;
         let case: Case = deserialize_named(de, Some(text))?;
         let input: toml::Value = toml::from_str(text).map_err(syntax)?;
-        let canonical = toml::Value::try_from(&case)
-            .map_err(|e| CaseError::Parse(format!("case to TOML: {e}")))?;
-        ranges::check_shape(&input, &canonical, "")?;
+        case.read_as_written(&input)?;
         Ok(case)
     }
 
     /// Reads a case from a TOML value tree (a dictionary built by a script); unknown fields and
     /// bad choices name the key's path.
     pub fn from_value(value: toml::Value) -> Result<Self, CaseError> {
-        deserialize_named(value, None)
+        let case: Case = deserialize_named(value.clone(), None)?;
+        case.read_as_written(&value)?;
+        Ok(case)
+    }
+
+    /// Refuses `input` where serde read it by position or dropped entries
+    /// ([`ranges::check_shape`]): from a script as from a file (regression: a dict's
+    /// `flow = [20.0, 3.0]` was read as speed and angle, which the file form refuses).
+    fn read_as_written(&self, input: &toml::Value) -> Result<(), CaseError> {
+        let canonical = toml::Value::try_from(self)
+            .map_err(|e| CaseError::Parse(format!("case to TOML: {e}")))?;
+        ranges::check_shape(input, &canonical, "")
     }
 
     /// Reads and parses a file; files the case names are found relative to its folder.
@@ -278,7 +287,8 @@ impl Case {
             .map_err(|e| CaseError::Parse(format!("case to TOML: {e}")))?;
         let slot = field_slot(&mut doc, path)?;
         *slot = value;
-        let mut next: Case = deserialize_named(doc, None)?;
+        let mut next: Case = deserialize_named(doc.clone(), None)?;
+        next.read_as_written(&doc)?;
         next.base_dir = self.base_dir.clone();
         next.validate()?;
         *self = next;
