@@ -18,6 +18,7 @@ result does not depend on the executor or on the number of workers: bit for bit.
 from __future__ import annotations
 
 import concurrent.futures as cf
+from collections import abc
 import itertools
 import multiprocessing
 import os
@@ -54,20 +55,34 @@ class SweepResult:
     failed: int
 
 
+def _case_error(field: str, reason: str) -> Exception:
+    """A CaseError naming ``field``, as the extension's have it."""
+    e = _nansi.CaseError(f"{field}: {reason}")
+    e.field = field
+    return e
+
+
 def points_of(grid: Grid) -> Tuple[List[str], List[List[Any]]]:
     """The field paths and the value lists of a grid: a dict of value lists (their product,
     the last key varying fastest) or a list of dicts (those points, all with the same keys)."""
     if isinstance(grid, Mapping):
         paths = list(grid)
-        values = [list(v) for v in grid.values()]
+        values = []
+        for path, v in grid.items():
+            # A string is one value, not a list of characters (found by fuzzing: "abc" swept
+            # three points "a", "b", "c"), and a bare number is no list either.
+            if isinstance(v, (str, bytes, Mapping)) or not isinstance(v, abc.Iterable):
+                raise _case_error(
+                    path, f"a grid gives each field a list of values, got {type(v).__name__}")
+            values.append(list(v))
         return paths, [list(p) for p in itertools.product(*values)]
     points = list(grid)
     if not points:
         return [], []
     paths = list(points[0])
     for k, p in enumerate(points):
-        if list(p) != paths:
-            raise ValueError(f"point {k} sets {list(p)}, point 0 sets {paths}")
+        if sorted(p) != sorted(paths):
+            raise _case_error("grid", f"point {k} sets {list(p)}, point 0 sets {paths}")
     return paths, [[p[c] for c in paths] for p in points]
 
 
@@ -176,10 +191,18 @@ def sweep(
     is recorded; an executor that loses a worker and retries the point (dask does) is fine.
     """
     if analysis not in ANALYSES:
-        raise _nansi.CaseError(f"analysis: expected one of {', '.join(ANALYSES)}, got {analysis!r}")
-    if threads_per_point < 1:
-        raise _nansi.CaseError("threads_per_point: must be ≥ 1")
+        raise _case_error("analysis", f"expected one of {', '.join(ANALYSES)}, got {analysis!r}")
+    if (not isinstance(threads_per_point, int) or isinstance(threads_per_point, bool)
+            or not 1 <= threads_per_point <= 1024):
+        raise _case_error("threads_per_point", f"an integer from 1 to 1024, got {threads_per_point!r}")
     paths, points = points_of(grid)
+    # As `nansi sweep --set`: the base case and the first point are checked before any point
+    # runs, so a misspelt field stops the sweep once instead of failing every point.
+    case.validate()
+    if points:
+        first = case.copy()
+        for path, value in zip(paths, points[0]):
+            first[path] = value
     out_s = None if out is None else os.fspath(out)
     table = None
     if out_s is not None:

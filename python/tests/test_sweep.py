@@ -145,3 +145,17 @@ def test_cli_sweep_set_writes_the_same_table(serial, tmp):
     py = nansi.sweep(tiny_gust(), GRID, "run", executor="serial", out=out)
     assert py.computed == 0 and py.skipped == 6, "the CLI's table is read as the same sweep"
     assert rows_by_point(py) == rows_by_point(serial)
+
+
+def test_malformed_grids_are_refused_naming_the_field(tmp):
+    # Regressions found by fuzzing: a string value was swept letter by letter, a bare number
+    # raised a TypeError, and a misspelt field failed every point instead of stopping once.
+    for grid, field in [({"case.name": "abc"}, "case.name"), ({"flow.speed_m_s": 10.0}, "flow.speed_m_s"),
+                        ({"flow.sped_m_s": [10.0, 11.0]}, "flow.sped_m_s")]:
+        with pytest.raises(nansi.CaseError) as e:
+            nansi.sweep(tiny_gust(), grid, "check", executor="serial", out=tmp / "g")
+        assert field in str(e.value)
+    with pytest.raises(nansi.CaseError) as e:
+        nansi.sweep(tiny_gust(), {"gust.length_chords": [2.0]}, "check", executor="serial",
+                    threads_per_point="2")
+    assert e.value.field == "threads_per_point"

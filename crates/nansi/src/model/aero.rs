@@ -70,7 +70,19 @@ pub(crate) fn stall_model(
             spec.linear_range_deg[0].to_radians(),
             spec.linear_range_deg[1].to_radians(),
         )
-        .map_err(|e| invalid("stall.linear_range_deg", e.to_string()))?;
+        .map_err(|e| {
+            // The table at this Reynolds number may be the cause, not the range (found by
+            // fuzzing: a Reynolds number below the tables' gave a negative slope).
+            let from = if spec.reynolds.is_some() {
+                "stall.reynolds"
+            } else {
+                "V c / ν"
+            };
+            invalid(
+                "stall.linear_range_deg",
+                format!("{e} (the polar interpolated at Reynolds number {re:.3e}, from {from})"),
+            )
+        })?;
     Ok(nansi_uvlm::StallModel {
         polar,
         linear,
