@@ -1,7 +1,7 @@
 //! `nansi sweep --set`: grids, the results table and resuming.
 
 use nansi::analysis::sweep_grid::{
-    product, sweep, Axis, PointAnalysis, PointStatus, ResultsTable, SweepOptions,
+    product, sweep, sweep_identity, Axis, PointAnalysis, PointStatus, ResultsTable, SweepOptions,
 };
 use nansi::Case;
 
@@ -59,7 +59,8 @@ fn a_resumed_sweep_computes_only_missing_points_and_keeps_failures() {
     let first = sweep(&tiny_gust(), &axes, PointAnalysis::Run, &out, opts, |_| {}).unwrap();
     assert_eq!((first.points, first.computed, first.failed), (4, 4, 1));
     let csv = out.join("results.csv");
-    let table = ResultsTable::open(&csv, &["gust.length_chords".into()]).unwrap();
+    let identity = sweep_identity(&tiny_gust(), PointAnalysis::Run).unwrap();
+    let table = ResultsTable::open(&csv, &["gust.length_chords".into()], &identity).unwrap();
     let failed = table.row(0).unwrap();
     assert_eq!(failed.status, PointStatus::Failed);
     assert!(
@@ -79,7 +80,8 @@ fn a_resumed_sweep_computes_only_missing_points_and_keeps_failures() {
     std::fs::write(&csv, kept).unwrap();
     let again = sweep(&tiny_gust(), &axes, PointAnalysis::Run, &out, opts, |_| {}).unwrap();
     assert_eq!((again.computed, again.skipped, again.failed), (2, 2, 0));
-    let table = ResultsTable::open(&csv, &["gust.length_chords".into()]).unwrap();
+    let identity = sweep_identity(&tiny_gust(), PointAnalysis::Run).unwrap();
+    let table = ResultsTable::open(&csv, &["gust.length_chords".into()], &identity).unwrap();
     assert_eq!(table.rows().count(), 4);
 
     let retry = SweepOptions {
@@ -125,7 +127,9 @@ fn a_flutter_sweep_records_each_points_flutter_speed() {
     )
     .unwrap();
     assert_eq!((s.points, s.computed, s.failed), (2, 2, 0));
-    let table = ResultsTable::open(&out.join("results.csv"), &[axes[0].path.clone()]).unwrap();
+    let identity = sweep_identity(&base, PointAnalysis::Flutter).unwrap();
+    let table =
+        ResultsTable::open(&out.join("results.csv"), &[axes[0].path.clone()], &identity).unwrap();
     let mut speeds = Vec::new();
     for (k, point) in product(&axes).iter().enumerate() {
         let case = nansi::analysis::sweep_grid::point_case(&base, point).unwrap();
