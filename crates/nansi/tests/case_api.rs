@@ -134,3 +134,18 @@ fn a_table_given_as_a_list_is_refused_from_a_script_as_from_a_file() {
         "a failed set leaves the case"
     );
 }
+
+/// Regression (fuzzing the Python layer): a misspelt path read as an absent field, so
+/// `case.get("flow.sped_m_s", 10.0)` returned the default; the setter named it.
+#[test]
+fn getting_a_field_that_does_not_exist_is_an_error_naming_it() {
+    let case = Case::from_toml(nansi::examples::example("rect-ar8").unwrap()).unwrap();
+    let e = case.get("flow.sped_m_s").unwrap_err().to_string();
+    assert!(
+        e.starts_with("flow.sped_m_s") && e.contains("speed_m_s"),
+        "{e}"
+    );
+    // A field the case leaves out is absent, not an error.
+    assert_eq!(case.get("gust").unwrap(), None);
+    assert!(case.get("flow.density_kg_m3").unwrap().is_some());
+}

@@ -300,7 +300,15 @@ impl Case {
         let mut doc = toml::Value::try_from(self)
             .map_err(|e| CaseError::Parse(format!("case to TOML: {e}")))?;
         let slot = field_slot(&mut doc, path)?;
-        Ok((!is_placeholder(slot)).then(|| slot.clone()))
+        if !is_placeholder(slot) {
+            return Ok(Some(slot.clone()));
+        }
+        // Absent: a field the case may leave out, or no field at all, which the setter names
+        // (regression: a misspelt path read as absent, and Python returned the default).
+        match deserialize_named::<Case>(doc, None) {
+            Err(e) if e.to_string().contains("unknown field") => Err(e),
+            _ => Ok(None),
+        }
     }
 
     /// Checks every number against its range and the analysis tables; the model builders
