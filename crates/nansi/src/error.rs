@@ -16,7 +16,7 @@ pub enum Error {
     Uvlm(#[from] nansi_uvlm::UvlmError),
     /// The coupled solver failed.
     #[error(transparent)]
-    Aeroelastic(#[from] nansi_aeroelastic::AeroelasticError),
+    Aeroelastic(nansi_aeroelastic::AeroelasticError),
     /// Writing the output folder failed.
     #[error(transparent)]
     Output(#[from] nansi_output::Error),
@@ -59,3 +59,21 @@ pub enum Error {
 
 /// The result of an analysis.
 pub type Result<T> = std::result::Result<T, Error>;
+
+impl From<nansi_aeroelastic::AeroelasticError> for Error {
+    /// A half wing that deforms across its plane of symmetry is named by the case's key, not
+    /// the vortex-lattice library's `uvlm.symmetry` (found by fuzzing: a soft wing folding
+    /// past y = 0 in static, trim, flutter and run).
+    fn from(e: nansi_aeroelastic::AeroelasticError) -> Self {
+        use nansi_aeroelastic::AeroelasticError::Uvlm;
+        match e {
+            Uvlm(nansi_uvlm::UvlmError::Invalid { field, reason }) if field == "uvlm.symmetry" => {
+                Error::Case(crate::case::CaseError::Invalid {
+                    field: "aero.symmetry".into(),
+                    reason,
+                })
+            }
+            other => Error::Aeroelastic(other),
+        }
+    }
+}
