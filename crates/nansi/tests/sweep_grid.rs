@@ -148,3 +148,26 @@ fn a_flutter_sweep_records_each_points_flutter_speed() {
     assert!(speeds[1] < 0.8 * speeds[0], "{speeds:?}");
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// Regressions (fuzzing): an empty results.csv (a sweep killed before its header reached the
+/// disk) was "written by another sweep (columns [])", and a grid written again as `10.0`
+/// instead of `10` was refused as another sweep's.
+#[test]
+fn an_empty_table_starts_afresh_and_numbers_match_however_written() {
+    let base = Case::from_toml(nansi::examples::example("rect-ar8").unwrap()).unwrap();
+    let out = dir("respelt");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("results.csv"), "").unwrap();
+    let opts = SweepOptions::default();
+    let axes = [Axis::parse("flow.speed_m_s=10,20").unwrap()];
+    let first = sweep(&base, &axes, PointAnalysis::Check, &out, opts, |_| {}).unwrap();
+    assert_eq!((first.computed, first.skipped), (2, 0));
+    let text = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    assert!(
+        text.starts_with("point,flow.speed_m_s,status,error"),
+        "{text}"
+    );
+    let axes = [Axis::parse("flow.speed_m_s=10.0,20.0").unwrap()];
+    let again = sweep(&base, &axes, PointAnalysis::Check, &out, opts, |_| {}).unwrap();
+    assert_eq!((again.computed, again.skipped), (0, 2));
+}

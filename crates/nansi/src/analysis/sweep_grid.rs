@@ -422,6 +422,13 @@ impl ResultsTable {
             rows: BTreeMap::new(),
             torn: false,
         };
+        // An empty file (a sweep killed before its header reached the disk) holds no rows: it
+        // is a new table, not "another sweep's" (found by fuzzing).
+        if std::fs::metadata(path).is_ok_and(|m| m.len() == 0) {
+            // Rewritten whole, header first, at the first row.
+            t.torn = true;
+            return Ok(t);
+        }
         if !path.exists() {
             return Ok(t);
         }
@@ -499,9 +506,17 @@ impl ResultsTable {
     /// Whether `point` with these input values is done (failed points count as done unless
     /// `retry_failed`); a row for the same index with other values is an error.
     pub fn is_done(&self, point: usize, inputs: &[String], retry_failed: bool) -> Result<bool> {
+        // 2 and 2.0 are one value of a number field (found by fuzzing: a grid written again
+        // with the other spelling was refused); the case's own checks already typed them.
+        let same = |a: &str, b: &str| {
+            a == b || matches!((a.parse::<f64>(), b.parse::<f64>()), (Ok(x), Ok(y)) if x == y)
+        };
+        let same_inputs = |r: &ResultRow| {
+            r.inputs.len() == inputs.len() && r.inputs.iter().zip(inputs).all(|(a, b)| same(a, b))
+        };
         match self.rows.get(&point) {
             None => Ok(false),
-            Some(r) if r.inputs != inputs => Err(table_error(
+            Some(r) if !same_inputs(r) => Err(table_error(
                 &self.path,
                 format!(
                     "point {point} was computed with {:?}, this sweep has {:?}",
