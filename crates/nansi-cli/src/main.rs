@@ -762,7 +762,7 @@ fn command(command: Command, quiet: bool, stop: Arc<AtomicBool>) -> Result<()> {
                 }
                 _ => anyhow::bail!("{} ({where_})", r.stop.reason),
             }
-            let v = report::summary_json(&r.summary);
+            let v = report::run_summary_json(&r);
             if json {
                 say!("{v}");
             } else {

@@ -616,7 +616,7 @@ impl PyCase {
         }
         let r: RunResult = result?;
         let d = PyDict::new(py);
-        d.set_item("summary", summary_to_py(py, &r.summary)?)?;
+        d.set_item("summary", json_to_py(py, &report::run_summary_json(&r))?)?;
         d.set_item("history", columns(py, &r.history.columns, &r.history.rows)?)?;
         d.set_item("completed", r.stop.completed)?;
         d.set_item("stop_reason", r.stop.reason.clone())?;

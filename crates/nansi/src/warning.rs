@@ -26,6 +26,17 @@ pub enum Warning {
         /// Relative coupling residual when it stopped.
         residual: f64,
     },
+    /// A turbulence component's scale L is below the field's sample spacing along the flow,
+    /// which keeps only the part of its spectrum longer than two samples: the run sees a small
+    /// part of the intensity asked for.
+    TurbulenceUnresolved {
+        /// "u", "v" or "w".
+        component: String,
+        /// Its scale L [m].
+        length_m: f64,
+        /// The spacing of the samples [m].
+        dx_m: f64,
+    },
 }
 
 impl std::fmt::Display for Warning {
@@ -47,6 +58,14 @@ impl std::fmt::Display for Warning {
             } => write!(
                 f,
                 "step {step} (t = {time_s:.4} s) did not converge: coupling residual {residual:.2e}"
+            ),
+            Warning::TurbulenceUnresolved {
+                component,
+                length_m,
+                dx_m,
+            } => write!(
+                f,
+                "turbulence {component}: its scale {length_m:.3e} m is below the sample spacing {dx_m:.3e} m (turbulence.dx_m, or the flow's travel in a time step), so the field keeps a small part of its intensity; refine dx_m or raise length_m"
             ),
         }
     }

@@ -196,6 +196,34 @@ fn field_covers_the_run_and_every_channel_gets_statistics() {
     assert_eq!(s.samples, r.history.rows.len());
 }
 
+/// Regressions (fuzzing): a scale far below the field's sample spacing (dx 0.25 m here) kept a
+/// small part of the intensity, silently; and `nansi run --json` left out the statistics that
+/// summary.json has (both now come from one function).
+#[test]
+fn an_unresolved_scale_is_warned_and_the_summary_carries_the_statistics() {
+    let mut case = Case::from_toml(RIGID).unwrap();
+    case.set("turbulence.length_m", vec![0.01, 0.01, 0.01])
+        .unwrap();
+    let r = run(&case, &mut Silent).unwrap();
+    let unresolved: Vec<String> = r
+        .warnings
+        .iter()
+        .filter(|w| matches!(w, nansi::Warning::TurbulenceUnresolved { .. }))
+        .map(|w| w.to_string())
+        .collect();
+    assert_eq!(unresolved.len(), 1, "{:?}", r.warnings);
+    assert!(unresolved[0].starts_with("turbulence w"), "{unresolved:?}");
+    let json = nansi::report::run_summary_json(&r);
+    assert!(json["turbulence"]["channels"].is_array(), "{json}");
+    case.set("turbulence.length_m", vec![1.0, 1.0, 1.0])
+        .unwrap();
+    let r = run(&case, &mut Silent).unwrap();
+    assert!(!r
+        .warnings
+        .iter()
+        .any(|w| matches!(w, nansi::Warning::TurbulenceUnresolved { .. })));
+}
+
 /// On a synthetic record whose statistics are known: a mean plus a sine of amplitude A on a
 /// whole number of periods has RMS A/√2 about the mean and peak ±A; the Welch PSD's integral
 /// is the variance (Parseval, to the leakage of the Hann window at the record's ends: 2 %) and

@@ -691,6 +691,11 @@ fn run_wing(
         None => None,
     };
     let mut rec = Recorder::new(case, names(&columns, Vec::new()), observer, from)?;
+    if from.is_none() {
+        RunTurbulence::warnings(&turbulence)
+            .into_iter()
+            .for_each(|w| rec.warn(Some(w)));
+    }
     let run = RigidRun {
         lattice: s.lattice.clone(),
         params: s.params,
@@ -882,6 +887,11 @@ fn run_coupled(
     ];
     let loads = LoadColumns::new(case);
     let mut rec = Recorder::new(case, names(&columns, loads.names()), observer, from)?;
+    if from.is_none() {
+        RunTurbulence::warnings(&turbulence)
+            .into_iter()
+            .for_each(|w| rec.warn(Some(w)));
+    }
     let follows_deformation = crate::model::reference_follows_deformation(case);
     let mut reference = cl_reference(case, &m, &fs, sim.state())?;
     let mut failure: Option<Error> = None;

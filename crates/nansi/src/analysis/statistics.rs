@@ -10,6 +10,7 @@
 //! lowest frequency is `4 / T`; density in unit²/Hz, one-sided, `Σ P Δf` = the variance.
 
 use super::History;
+use crate::Warning;
 use nansi_output::spectrum::{peak, rms, welch};
 use nansi_uvlm::{Component, TurbulenceField};
 use serde::Serialize;
@@ -214,6 +215,26 @@ impl RunTurbulence {
                 reference_point_m: centroid(extent.nodes),
             }),
         )
+    }
+
+    /// A warning for each component with an intensity whose scale L is below the spacing of
+    /// the field's samples (found by fuzzing: L = 1 mm on 0.61 m samples kept 0.2 % of the
+    /// variance asked for, silently).
+    pub(crate) fn warnings(turbulence: &Option<Self>) -> Vec<Warning> {
+        let Some(t) = turbulence else {
+            return Vec::new();
+        };
+        let (p, dx) = (t.field.params(), t.field.grid().dx_m);
+        ["u", "v", "w"]
+            .iter()
+            .zip(p.sigma_m_s.iter().zip(&p.length_m))
+            .filter(|(_, (sigma, l))| **sigma > 0.0 && **l < dx)
+            .map(|(c, (_, l))| Warning::TurbulenceUnresolved {
+                component: c.to_string(),
+                length_m: *l,
+                dx_m: dx,
+            })
+            .collect()
     }
 
     /// `atmosphere` with `turbulence` added (unchanged without).

@@ -482,15 +482,21 @@ impl RunWriter {
                 }
             }
         }
-        let mut summary = summary_json(&result.summary);
         if let Some(s) = &result.turbulence {
             statistics::write_spectra(od, &self.name, s)?;
-            if let serde_json::Value::Object(m) = &mut summary {
-                m.insert("turbulence".into(), summary_json(s));
-            }
         }
-        write_summary(od, &summary)
+        write_summary(od, &run_summary_json(result))
     }
+}
+
+/// A run's summary as summary.json and `nansi run --json` give it: with the statistics under
+/// `turbulence` for a run in turbulence (`--json` had left them out; found by fuzzing).
+pub fn run_summary_json(result: &RunResult) -> serde_json::Value {
+    let mut summary = summary_json(&result.summary);
+    if let (Some(s), serde_json::Value::Object(m)) = (&result.turbulence, &mut summary) {
+        m.insert("turbulence".into(), summary_json(s));
+    }
+    summary
 }
 
 impl RunObserver for RunWriter {
