@@ -222,7 +222,7 @@ pub struct WingRunSummary {
     pub panels: usize,
     /// `"Free"` or `"Prescribed"`.
     pub wake_model: String,
-    /// Wall time [s].
+    /// Wall time [s], the turbulence field's generation included.
     pub wall_time_s: f64,
 }
 
@@ -281,7 +281,7 @@ pub struct CoupledRunSummary {
     pub in_plane_threshold_m: f64,
     /// When |tip u_x| first exceeded the threshold [s].
     pub time_in_plane_exceeds_threshold_s: Option<f64>,
-    /// Wall time [s].
+    /// Wall time [s], the turbulence field's generation included.
     pub wall_time_s: f64,
 }
 
@@ -397,6 +397,20 @@ impl<'o> Recorder<'o> {
             rec.wall_before_s = c.run.wall_time_s;
         }
         Ok(rec)
+    }
+
+    /// The time a run's turbulence field took to generate, counted in its wall time (found
+    /// by fuzzing: 8 minutes of generation were recorded nowhere), and, on a `fresh` start
+    /// (not a resume, whose warnings are the checkpoint's), its warnings.
+    fn start_turbulence(&mut self, turbulence: &Option<RunTurbulence>, fresh: bool) {
+        if let Some(t) = turbulence {
+            self.wall_before_s += t.generation_s();
+        }
+        if fresh {
+            for w in RunTurbulence::warnings(turbulence) {
+                self.warn(Some(w));
+            }
+        }
     }
 
     /// Wall time of the run, before a resume included [s].
@@ -691,11 +705,7 @@ fn run_wing(
         None => None,
     };
     let mut rec = Recorder::new(case, names(&columns, Vec::new()), observer, from)?;
-    if from.is_none() {
-        RunTurbulence::warnings(&turbulence)
-            .into_iter()
-            .for_each(|w| rec.warn(Some(w)));
-    }
+    rec.start_turbulence(&turbulence, from.is_none());
     let run = RigidRun {
         lattice: s.lattice.clone(),
         params: s.params,
@@ -887,11 +897,7 @@ fn run_coupled(
     ];
     let loads = LoadColumns::new(case);
     let mut rec = Recorder::new(case, names(&columns, loads.names()), observer, from)?;
-    if from.is_none() {
-        RunTurbulence::warnings(&turbulence)
-            .into_iter()
-            .for_each(|w| rec.warn(Some(w)));
-    }
+    rec.start_turbulence(&turbulence, from.is_none());
     let follows_deformation = crate::model::reference_follows_deformation(case);
     let mut reference = cl_reference(case, &m, &fs, sim.state())?;
     let mut failure: Option<Error> = None;

@@ -237,6 +237,11 @@ impl RunTurbulence {
             .collect()
     }
 
+    /// How long the field took to generate \[s\].
+    pub(crate) fn generation_s(&self) -> f64 {
+        self.generation_s
+    }
+
     /// `atmosphere` with `turbulence` added (unchanged without).
     pub(crate) fn add_to(
         turbulence: &Option<Self>,
