@@ -23,7 +23,7 @@ gen = t["field_generation_s"]
 lines = [
     f"hale-turbulence, {threads} thread(s): field {t['field_nx']} x {t['field_ny']} samples x 3 components",
     f"field generation: {gen:.3f} s",
-    f"time march (summary wall_time_s): {s['wall_time_s']:.1f} s, {s['steps_completed']} steps",
+    f"run (summary wall_time_s, the generation included): {s['wall_time_s']:.1f} s, {s['steps_completed']} steps",
     f"whole command: {whole:.1f} s",
     f"generation / whole command: {100 * gen / whole:.2f} %",
 ]
