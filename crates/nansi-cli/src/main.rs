@@ -26,8 +26,8 @@ use std::time::Instant;
 ///
 /// Exit status: 0 success; 1 a bad case or a failed analysis (one line on stderr naming the
 /// field or the cause); 2 a bad command line; 3 an internal error (a bug: please report it
-/// with the case file); 130 interrupted (Ctrl-C or SIGTERM: a run still writes its summary,
-/// plots and final state first).
+/// with the case file); 130 interrupted (Ctrl-C or SIGTERM: a run past its first step still
+/// writes its summary, plots and final state first; during its set-up it ends at once).
 #[derive(Parser)]
 #[command(name = "nansi", version, about, long_about, verbatim_doc_comment)]
 struct Cli {
@@ -727,7 +727,15 @@ fn command(command: Command, quiet: bool, stop: Arc<AtomicBool>) -> Result<()> {
         } => {
             let c = read(&case)?;
             c.validate_controls()?;
-            let (bar, update) = progress_reporter(quiet);
+            let (bar, mut report_progress) = progress_reporter(quiet);
+            // Until the march records its first step (set-up: trim, equilibrium, a turbulence
+            // field that can take minutes) there is nothing to save, so a signal ends the
+            // process at once (found by fuzzing: a SIGTERM during a long field generation
+            // waited for it to finish).
+            let update = move |p: &analysis::StepInfo| {
+                RUNNING.store(true, Ordering::SeqCst);
+                report_progress(p)
+            };
             let b = bar.clone();
             let (writer, checkpoint) = if resume {
                 let (w, cp) = report::RunWriter::resume(&c, &out)?;
@@ -743,7 +751,6 @@ fn command(command: Command, quiet: bool, stop: Arc<AtomicBool>) -> Result<()> {
                     None => eprintln!("warning: {w}"),
                 })
                 .stop_on(stop);
-            RUNNING.store(true, Ordering::SeqCst);
             let result = match &checkpoint {
                 Some(cp) => analysis::run::resume(&c, cp, &mut writer),
                 None => analysis::run::run(&c, &mut writer),

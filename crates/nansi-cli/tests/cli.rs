@@ -489,6 +489,43 @@ fn sigint_ends_a_run_cleanly() {
     assert!(out.join("plots/tip.png").exists() && out.join("beam.csv").exists());
 }
 
+/// Regression (fuzzing): a SIGTERM during a run's set-up (here a turbulence field of 1025
+/// stations across the span, minutes to generate) waited for the set-up to finish. Before the
+/// first step there is nothing to save, so the signal ends the process at once.
+#[test]
+fn a_signal_during_set_up_ends_the_run_at_once() {
+    let dir = temp("sigterm-setup");
+    let case = dir.join("t.toml");
+    std::fs::write(
+        &case,
+        example_with(
+            "hale-turbulence",
+            &[("seed = 1\n", "seed = 1\nspanwise_points = 1025\n")],
+        ),
+    )
+    .unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_nansi"))
+        .args([
+            "run",
+            case.to_str().unwrap(),
+            "--out",
+            dir.join("o").to_str().unwrap(),
+        ])
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let t0 = std::time::Instant::now();
+    let kill = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130));
+    assert!(t0.elapsed().as_secs_f64() < 5.0, "{:?}", t0.elapsed());
+}
+
 /// history.csv of a coupled and of a structural run carries the root loads and those of the
 /// `[output]` stations; VTK carries F, M at the beam nodes and Δp per panel; a station off the
 /// beam is refused naming its key.
