@@ -63,17 +63,17 @@ pub type Result<T> = std::result::Result<T, Error>;
 impl From<nansi_aeroelastic::AeroelasticError> for Error {
     /// A half wing that deforms across its plane of symmetry is named by the case's key, not
     /// the vortex-lattice library's `uvlm.symmetry` (found by fuzzing: a soft wing folding
-    /// past y = 0 in static, trim, flutter and run).
+    /// past y = 0 in static, trim, flutter and run). It stays a failure of the solution, not
+    /// of the input, which was valid.
     fn from(e: nansi_aeroelastic::AeroelasticError) -> Self {
         use nansi_aeroelastic::AeroelasticError::Uvlm;
-        match e {
-            Uvlm(nansi_uvlm::UvlmError::Invalid { field, reason }) if field == "uvlm.symmetry" => {
-                Error::Case(crate::case::CaseError::Invalid {
-                    field: "aero.symmetry".into(),
-                    reason,
-                })
-            }
-            other => Error::Aeroelastic(other),
-        }
+        use nansi_uvlm::UvlmError::Invalid;
+        Error::Aeroelastic(match e {
+            Uvlm(Invalid { field, reason }) if field == "uvlm.symmetry" => Uvlm(Invalid {
+                field: "aero.symmetry".into(),
+                reason,
+            }),
+            other => other,
+        })
     }
 }

@@ -155,5 +155,5 @@ alpha_deg = 4.0
         .err()
         .expect("the wing folds past y = 0")
         .to_string();
-    assert!(e.starts_with("aero.symmetry"), "{e}");
+    assert!(e.contains("aero.symmetry") && !e.contains("uvlm."), "{e}");
 }
