@@ -1198,12 +1198,28 @@ impl Sweep<'_> {
             let guess = prev.map_or(basis.eigenvalues[2 * j], |p| p.modes[j].eigenvalue);
             solve_prepared(&lin, &basis, motions, guess, follow, iteration)
         };
+        // A mode that does not converge is named with its in-vacuo frequency (the message
+        // gave no mode: found by fuzzing a one-element wing asked for more modes than it
+        // resolves).
+        let which = |j: usize, e: AeroelasticError| match e {
+            AeroelasticError::NoConvergence { .. } => AeroelasticError::invalid(
+                "flutter.modes",
+                format!(
+                    "mode {j} (in vacuo {:.4e} rad/s): {e}; track fewer modes, or refine the mesh",
+                    basis.eigenvalues[2 * j].im
+                ),
+            ),
+            other => other,
+        };
         let mut modes = (0..s.modes)
             .into_par_iter()
-            .map(|j| match prev {
-                Some(p) if only.is_some_and(|o| o != j) => Ok(p.modes[j].clone()),
-                Some(p) => solve(j, Follow::Track(&p.modes[j].shape, &[])),
-                None => solve(j, Follow::Nearest(&[])),
+            .map(|j| {
+                match prev {
+                    Some(p) if only.is_some_and(|o| o != j) => Ok(p.modes[j].clone()),
+                    Some(p) => solve(j, Follow::Track(&p.modes[j].shape, &[])),
+                    None => solve(j, Follow::Nearest(&[])),
+                }
+                .map_err(|e| which(j, e))
             })
             .collect::<Result<Vec<_>>>()?;
         if only.is_none() {
