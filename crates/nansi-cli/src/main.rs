@@ -707,14 +707,8 @@ fn command(command: Command, quiet: bool, stop: Arc<AtomicBool>) -> Result<()> {
             }
             // The sweep went on without them and its outputs are written, but the range asked
             // for was not covered: say so in the exit status.
-            if let Some(first) = f.summary.failures.first() {
-                anyhow::bail!(
-                    "{} of {} speeds failed, the others are in the results; first at {} m/s: {}",
-                    f.summary.failures.len(),
-                    f.summary.speeds_m_s.len(),
-                    first.speed_m_s,
-                    first.reason
-                );
+            if let Some(text) = f.summary.failed_speeds_text() {
+                anyhow::bail!("{text}");
             }
         }
         Command::Run {

@@ -1,6 +1,7 @@
 //! The `nansi` binary as a user runs it: exit codes, one-line errors, JSON on stdout, output
 //! folders.
 
+use std::path::Path;
 use std::process::Command;
 
 fn nansi(args: &[&str]) -> (i32, String, String) {
@@ -1079,17 +1080,7 @@ fn a_sweep_with_failed_points_exits_with_one_naming_the_first() {
     let case = dir.join("ar8.toml");
     std::fs::write(&case, nansi::examples::example("rect-ar8").unwrap()).unwrap();
     let out = dir.join("out");
-    let (code, _, err) = nansi(&[
-        "sweep",
-        case.to_str().unwrap(),
-        "--set",
-        "flow.speed_m_s=10,20",
-        "--analysis",
-        "modes",
-        "--out",
-        out.to_str().unwrap(),
-        "-q",
-    ]);
+    let (code, _, err) = set_sweep(&case, "flow.speed_m_s=10,20", "modes", &out);
     assert_eq!(code, 1, "{err}");
     assert!(
         err.contains("2 of 2 points failed")
@@ -1099,6 +1090,21 @@ fn a_sweep_with_failed_points_exits_with_one_naming_the_first() {
     );
     let results = std::fs::read_to_string(out.join("results.csv")).unwrap();
     assert_eq!(results.matches("failed").count(), 2, "{results}");
+}
+
+/// `nansi sweep CASE --set SET --analysis ANALYSIS --out OUT -q`.
+fn set_sweep(case: &Path, set: &str, analysis: &str, out: &Path) -> (i32, String, String) {
+    nansi(&[
+        "sweep",
+        case.to_str().unwrap(),
+        "--set",
+        set,
+        "--analysis",
+        analysis,
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ])
 }
 
 /// Regression (fuzzing): a `--set` sweep started again into its folder after the case file
@@ -1111,19 +1117,7 @@ fn a_sweep_continued_with_another_case_or_analysis_is_refused() {
     let text = nansi::examples::example("rect-ar8").unwrap();
     std::fs::write(&case, text).unwrap();
     let out = dir.join("out");
-    let sweep = |analysis: &str, speeds: &str| {
-        nansi(&[
-            "sweep",
-            case.to_str().unwrap(),
-            "--set",
-            speeds,
-            "--analysis",
-            analysis,
-            "--out",
-            out.to_str().unwrap(),
-            "-q",
-        ])
-    };
+    let sweep = |analysis: &str, speeds: &str| set_sweep(&case, speeds, analysis, &out);
     let (code, _, err) = sweep("check", "flow.speed_m_s=10,20");
     assert_eq!(code, 0, "{err}");
     // The same sweep with one more point computes it alone.
@@ -1145,56 +1139,12 @@ fn a_sweep_continued_with_another_case_or_analysis_is_refused() {
 fn a_sweep_whose_runs_stop_early_exits_with_one_and_gives_the_reason() {
     let dir = temp("sweep-stopped");
     let case = dir.join("small.toml");
-    std::fs::write(
-        &case,
-        r#"
-[case]
-name = "small"
-[beam]
-gravity = true
-[[beam.sections]]
-name = "s"
-gj_n_m2 = 1e5
-ei2_n_m2 = 1e6
-ei3_n_m2 = 1e7
-mu_kg_m = 5.0
-inertia_kg_m = [1.0, 0.1, 0.9]
-[[beam.segments]]
-length_m = 10.0
-elements = 6
-section = "s"
-[aero]
-chord_m = 1.0
-reference_axis_chord_fraction = 0.25
-chordwise_panels = 2
-symmetry = true
-[flow]
-speed_m_s = 20.0
-alpha_deg = 4.0
-[wake]
-model = "free"
-max_rows = 20
-[dynamics]
-dt_chords = 0.5
-steps = 20
-[coupling]
-stop_on_nonconvergence = true
-max_subiterations = 3
-"#,
-    )
-    .unwrap();
+    let text = include_str!("../../nansi/tests/data/small_wing.toml").to_string()
+        + "\n[wake]\nmodel = \"free\"\nmax_rows = 20\n[dynamics]\ndt_chords = 0.5\nsteps = 20\n"
+        + "[coupling]\nstop_on_nonconvergence = true\nmax_subiterations = 3\n";
+    std::fs::write(&case, text).unwrap();
     let out = dir.join("out");
-    let (code, _, err) = nansi(&[
-        "sweep",
-        case.to_str().unwrap(),
-        "--set",
-        "flow.speed_m_s=10,20",
-        "--analysis",
-        "run",
-        "--out",
-        out.to_str().unwrap(),
-        "-q",
-    ]);
+    let (code, _, err) = set_sweep(&case, "flow.speed_m_s=10,20", "run", &out);
     assert_eq!(code, 1, "{err}");
     assert!(
         err.contains("2 stopped early") && err.contains("did not converge"),

@@ -6,45 +6,32 @@
 use nansi::analysis::flutter::flutter;
 use nansi::Case;
 
-/// A 10 m half wing on 6 beam elements, 2 chordwise panels: fast to sweep.
+/// The small half wing (tests/data/small_wing.toml) swept back 60° or with its axis at 60 %
+/// of the chord, weightless at zero incidence, with a `[flutter]` table.
 fn wing(edit: &str) -> Case {
-    let text = format!(
-        r#"
-[case]
-name = "small"
-[beam]
-gravity = {gravity}
-[[beam.sections]]
-name = "s"
-gj_n_m2 = 1e5
-ei2_n_m2 = 1e6
-ei3_n_m2 = 1e7
-mu_kg_m = 5.0
-inertia_kg_m = [1.0, 0.1, 0.9]
-[[beam.segments]]
-length_m = 10.0
-elements = 6
-section = "s"
-sweep_deg = {sweep}
-[aero]
-chord_m = 1.0
-reference_axis_chord_fraction = {axis}
-chordwise_panels = 2
-symmetry = true
-chord_direction = "streamwise"
-[flow]
-speed_m_s = 20.0
-alpha_deg = {alpha}
-[flutter]
-speeds_m_s = [10.0, 60.0, 10.0]
-modes = 4
-wake_chords = 10.0
-"#,
-        gravity = if edit == "aft axis" { "false" } else { "true" },
-        sweep = if edit == "swept" { 60.0 } else { 0.0 },
-        axis = if edit == "aft axis" { 0.6 } else { 0.25 },
-        alpha = if edit == "aft axis" { 0.0 } else { 4.0 },
-    );
+    let edits: &[(&str, &str)] = match edit {
+        "swept" => &[
+            ("section = \"s\"\n", "section = \"s\"\nsweep_deg = 60.0\n"),
+            (
+                "symmetry = true\n",
+                "symmetry = true\nchord_direction = \"streamwise\"\n",
+            ),
+        ],
+        _ => &[
+            ("gravity = true", "gravity = false"),
+            (
+                "reference_axis_chord_fraction = 0.25",
+                "reference_axis_chord_fraction = 0.6",
+            ),
+            ("alpha_deg = 4.0", "alpha_deg = 0.0"),
+        ],
+    };
+    let mut text = include_str!("data/small_wing.toml").to_string();
+    for (old, new) in edits {
+        assert!(text.contains(old), "no {old:?} in small_wing.toml");
+        text = text.replace(old, new);
+    }
+    text.push_str("\n[flutter]\nspeeds_m_s = [10.0, 60.0, 10.0]\nmodes = 4\nwake_chords = 10.0\n");
     Case::from_toml(&text).unwrap()
 }
 

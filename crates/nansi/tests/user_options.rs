@@ -126,32 +126,14 @@ fn library_calls_refuse_what_the_command_line_refuses() {
 /// vortex-lattice library's field `uvlm.symmetry`, which no case file has.
 #[test]
 fn a_half_wing_folded_across_its_plane_of_symmetry_names_aero_symmetry() {
-    let light = r#"
-[case]
-name = "light"
-[beam]
-gravity = true
-[[beam.sections]]
-name = "s"
-gj_n_m2 = 1e5
-ei2_n_m2 = 1e6
-ei3_n_m2 = 1e7
-mu_kg_m = 1e-6
-inertia_kg_m = [1e-7, 1e-8, 9e-8]
-[[beam.segments]]
-length_m = 10.0
-elements = 6
-section = "s"
-[aero]
-chord_m = 1.0
-reference_axis_chord_fraction = 0.25
-chordwise_panels = 2
-symmetry = true
-[flow]
-speed_m_s = 1000.0
-alpha_deg = 4.0
-"#;
-    let e = statics::static_of(&Case::from_toml(light).unwrap())
+    let light = include_str!("data/small_wing.toml")
+        .replace("mu_kg_m = 5.0", "mu_kg_m = 1e-6")
+        .replace(
+            "inertia_kg_m = [1.0, 0.1, 0.9]",
+            "inertia_kg_m = [1e-7, 1e-8, 9e-8]",
+        )
+        .replace("speed_m_s = 20.0", "speed_m_s = 1000.0");
+    let e = statics::static_of(&Case::from_toml(&light).unwrap())
         .err()
         .expect("the wing folds past y = 0")
         .to_string();

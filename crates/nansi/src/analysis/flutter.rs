@@ -100,6 +100,22 @@ pub struct FlutterSummary {
     pub wall_time_s: f64,
 }
 
+impl FlutterSummary {
+    /// How many speeds failed and the first with its reason, when any did: the command's
+    /// error and a sweep point's reason for "stopped".
+    pub fn failed_speeds_text(&self) -> Option<String> {
+        self.failures.first().map(|first| {
+            format!(
+                "{} of {} speeds failed, the others are in the results; first at {} m/s: {}",
+                self.failures.len(),
+                self.speeds_m_s.len(),
+                first.speed_m_s,
+                first.reason
+            )
+        })
+    }
+}
+
 /// A flutter sweep.
 pub struct Flutter {
     /// What `--json` prints.

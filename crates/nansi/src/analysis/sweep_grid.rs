@@ -211,15 +211,7 @@ pub fn run_point(case: &Case, analysis: PointAnalysis, dir: Option<&Path>) -> Re
             }
             Ok(PointOutcome {
                 summary: json(&f.summary),
-                stopped: f.summary.failures.first().map(|first| {
-                    format!(
-                        "{} of {} speeds failed; first at {} m/s: {}",
-                        f.summary.failures.len(),
-                        f.summary.speeds_m_s.len(),
-                        first.speed_m_s,
-                        first.reason
-                    )
-                }),
+                stopped: f.summary.failed_speeds_text(),
                 warnings: Vec::new(),
             })
         }
@@ -399,37 +391,31 @@ impl ResultsTable {
     /// it records another analysis, case or data file (regression: rows of another wing and
     /// another analysis were taken as done).
     pub fn open(path: &Path, inputs: &[String], identity: &str) -> Result<Self> {
+        // No file, or an empty one (a sweep killed before its header reached the disk; found
+        // by fuzzing: it was "another sweep's"): a new table, written whole at its first row.
+        let fresh = std::fs::metadata(path).map_or(true, |m| m.len() == 0);
         let recorded = path.with_file_name(SWEEP_CASE);
-        if path.exists() {
-            // A sweep of an earlier version has no record: it is written below.
-            if let Ok(old) = std::fs::read_to_string(&recorded) {
-                if old != identity {
-                    return Err(table_error(
-                        path,
-                        format!(
-                            "written by a sweep of another analysis, case or data file ({} records what it computed): use another folder, or delete this one to start again",
-                            recorded.display()
-                        ),
-                    ));
-                }
+        // A sweep of an earlier version has no record: it is written below.
+        match std::fs::read_to_string(&recorded) {
+            Ok(old) if !fresh && old != identity => {
+                return Err(table_error(
+                    path,
+                    format!(
+                        "written by a sweep of another analysis, case or data file ({} records what it computed): use another folder, or delete this one to start again",
+                        recorded.display()
+                    ),
+                ))
             }
+            _ => std::fs::write(&recorded, identity).map_err(|e| table_error(&recorded, e))?,
         }
-        std::fs::write(&recorded, identity).map_err(|e| table_error(&recorded, e))?;
         let mut t = Self {
             path: path.to_path_buf(),
             inputs: inputs.to_vec(),
             columns: Vec::new(),
             rows: BTreeMap::new(),
-            torn: false,
+            torn: fresh,
         };
-        // An empty file (a sweep killed before its header reached the disk) holds no rows: it
-        // is a new table, not "another sweep's" (found by fuzzing).
-        if std::fs::metadata(path).is_ok_and(|m| m.len() == 0) {
-            // Rewritten whole, header first, at the first row.
-            t.torn = true;
-            return Ok(t);
-        }
-        if !path.exists() {
+        if fresh {
             return Ok(t);
         }
         let err = |e: &dyn std::fmt::Display| table_error(path, e);

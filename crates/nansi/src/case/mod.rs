@@ -231,7 +231,7 @@ impl Case {
             .stall
             .as_ref()
             .map(|s| &s.polar)
-            .filter(|p| !crate::model::POLARS.iter().any(|q| q.0 == p.as_str()));
+            .filter(|p| crate::model::shipped_polar(p).is_none());
         let gust = self.gust.as_ref().and_then(|g| g.file.as_ref());
         for (key, file) in [("stall.polar", polar), ("gust.file", gust)] {
             if let Some(f) = file {

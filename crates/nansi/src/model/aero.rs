@@ -15,7 +15,7 @@ use std::sync::Arc;
 const NU_AIR: f64 = 1.46e-5;
 
 /// The shipped polars.
-pub(crate) const POLARS: &[(&str, &str, &str)] = &[
+const POLARS: &[(&str, &str, &str)] = &[
     (
         "naca0012-sheldahl",
         "data/naca0012_sheldahl_klimas_1981_cl_cd.csv",
@@ -28,6 +28,13 @@ pub(crate) const POLARS: &[(&str, &str, &str)] = &[
     ),
 ];
 
+/// The shipped polar named `name`: (name, source, CSV text); `None` names a file.
+pub(crate) fn shipped_polar(
+    name: &str,
+) -> Option<&'static (&'static str, &'static str, &'static str)> {
+    POLARS.iter().find(|p| p.0 == name)
+}
+
 /// The stall model of `[stall]` at the flight's Reynolds number.
 pub(crate) fn stall_model(
     spec: &StallSpec,
@@ -35,7 +42,7 @@ pub(crate) fn stall_model(
     speed: f64,
     chord: f64,
 ) -> Result<nansi_uvlm::StallModel, CaseError> {
-    let (source, text) = match POLARS.iter().find(|p| p.0 == spec.polar) {
+    let (source, text) = match shipped_polar(&spec.polar) {
         Some(p) => (p.1.to_string(), p.2.to_string()),
         None => {
             let path = case.base_dir.join(&spec.polar);

@@ -10,7 +10,7 @@ pub use beam::beam_model;
 pub(crate) use coupled::ae_err;
 pub use coupled::{coupled_model, lift_n, reference_area_m2, reference_follows_deformation};
 
-pub(crate) use aero::{atmosphere_of, flow_of, turbulence_field, POLARS};
+pub(crate) use aero::{atmosphere_of, flow_of, shipped_polar, turbulence_field};
 pub(crate) use coupled::{
     check_coupled, freestream, level_gravity, static_settings, trim_settings,
 };
