@@ -63,8 +63,8 @@ fn main() {
         Some(&t) => vec![t],
         None => vec![1e-3, 1e-5, InductionParams::default().tolerance],
     };
-    println!("| rings | segments | targets | direct [s] | tolerance | tree [s] | speed-up | speed-up, CPU time | RMS error | max error | RMS error, no core | tree s per ring | tree CPU s per ring |");
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("| rings | segments | targets | direct [s] | tolerance | tree [s] | speed-up | speed-up, CPU time | RMS error | max error | RMS error, no core | tree s per ring | tree CPU s per ring | of it the build [s] |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for &rings in &sizes {
         let grid = wake(rings / cols, cols);
         let mut targets = Vec::new();
@@ -99,6 +99,8 @@ fn main() {
                 let mut all = vec![[0.0; 3]; targets.len()];
                 ev.add_velocities(&[&grid], model, rc, &targets, &mut all);
             });
+            // With no targets the evaluation is the tree's build alone.
+            let (t_build, _) = best_of(3, || ev.add_velocities(&[&grid], model, rc, &[], &mut []));
             let tree_at = |rc: f64| {
                 let mut v = vec![[0.0; 3]; sample.len()];
                 ev.add_velocities(&[&grid], model, rc, &sample, &mut v);
@@ -107,7 +109,7 @@ fn main() {
             let (rms, max) = errors(&tree_at(rc), &direct);
             let (rms_no_core, _) = errors(&tree_at(0.0), &direct_no_core);
             println!(
-                "| {rings} | {} | {} | {t_direct:.3e} | {tolerance:.0e} | {t_tree:.3e} | {:.1} | {:.1} | {rms:.2e} | {max:.2e} | {rms_no_core:.2e} | {:.2e} | {:.2e} |",
+                "| {rings} | {} | {} | {t_direct:.3e} | {tolerance:.0e} | {t_tree:.3e} | {:.1} | {:.1} | {rms:.2e} | {max:.2e} | {rms_no_core:.2e} | {:.2e} | {:.2e} | {t_build:.3e} |",
                 grid.segment_count(),
                 targets.len(),
                 t_direct / t_tree,

@@ -730,9 +730,21 @@ pub struct RingGrid {
     g_chord: Vec<f64>,
     l2_span: Vec<f64>,
     l2_chord: Vec<f64>,
+    /// The spanwise and chordwise edges again, as the vectorised kernels read them.
+    wide_span: Vec<WideEdge>,
+    wide_chord: Vec<WideEdge>,
     /// Per node row `i`: the bounds of the nodes of rows `i − 1` and `i`, which hold the
     /// spanwise edges of row `i` and the chordwise ones that end on it.
     bands: Vec<Band>,
+}
+
+/// One edge `a → b` of a [`RingGrid`] as the vectorised kernels read it, in one stream:
+/// circulation Γ \[m²/s\], squared length \[m²\] and `Γ (b − a)` \[m³/s\].
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct WideEdge {
+    pub g: f64,
+    pub l2: f64,
+    pub ge: V3,
 }
 
 /// Axis-aligned bounds \[m\] of a band of lattice nodes and the squared length \[m²\] of the
@@ -865,12 +877,24 @@ impl RingGrid {
                 *g = 0.0;
             }
         }
-        s.with_bands()
+        s.finished()
     }
 
-    /// This grid with its [`Band`]s computed from its nodes.
-    fn with_bands(mut self) -> Self {
+    /// This grid with what is derived from its nodes and circulations: its [`Band`]s and
+    /// edge vectors.
+    fn finished(mut self) -> Self {
         self.bands = (0..=self.rows).map(|i| self.band(i)).collect();
+        let mut span = Vec::with_capacity(self.segment_count());
+        self.for_each_edge(|a, b, g| {
+            let e = crate::vec3::sub(b, a);
+            span.push(WideEdge {
+                g,
+                l2: dot(e, e),
+                ge: e.map(|x| g * x),
+            })
+        });
+        self.wide_chord = span.split_off(self.g_span.len());
+        self.wide_span = span;
         self
     }
 
@@ -898,7 +922,7 @@ impl RingGrid {
             g_chord: neg(&self.g_chord),
             ..self.clone()
         }
-        .with_bands()
+        .finished()
     }
 
     /// Number of nodes.

@@ -12,7 +12,7 @@
 //! Against the AVX-512 version of [`super::avx512`]: no mask registers, so the cut-off's
 //! zeros are an `and` with the comparison's lanes. A degenerate edge (zero length) has zero
 //! circulation in a [`RingGrid`], which the cut-off's finite factor turns into an exact zero;
-//! Vatistas' factor is 0/0 there, so that core leaves the edge out.
+//! Vatistas' factor is 0/0 there, so that core masks the edge out.
 
 use super::wide::{self, GridBlock, GridKernel, Lanes, Leaf, LeafKernel, Reach, Wide};
 use super::{CoreModel, RingGrid};
@@ -55,6 +55,21 @@ impl Wide for Avx2 {
         Self(_mm256_add_pd(self.0, other.0))
     }
 
+    #[inline(always)]
+    unsafe fn mul(self, other: Self) -> Self {
+        Self(_mm256_mul_pd(self.0, other.0))
+    }
+
+    #[inline(always)]
+    unsafe fn mul_add(self, m: Self, a: Self) -> Self {
+        Self(_mm256_fmadd_pd(self.0, m.0, a.0))
+    }
+
+    #[inline(always)]
+    unsafe fn neg_mul_add(self, m: Self, a: Self) -> Self {
+        Self(_mm256_fnmadd_pd(self.0, m.0, a.0))
+    }
+
     /// For Mook's cut-off a distance within the core radius (`|r|² <= rc2`) is given as zero
     /// ([`super::node_distance`]); a NaN stays NaN.
     #[inline(always)]
@@ -81,16 +96,9 @@ impl Wide for Avx2 {
     unsafe fn edge<const MODEL: u8, const CLEAR: bool>(
         a: &Reach<Self>,
         b: &Reach<Self>,
-        g: f64,
         l2: f64,
         rc2: f64,
-        acc: &mut [Self; 3],
-    ) {
-        // A degenerate edge has zero circulation ([`RingGrid`]), so that the cut-off's finite
-        // factor times it adds exactly nothing; Vatistas' factor is 0/0 there.
-        if MODEL != 0 && l2 == 0.0 {
-            return;
-        }
+    ) -> (Self, [Self; 3]) {
         let (ax, ay, az, an) = (a.x.0, a.y.0, a.z.0, a.n.0);
         let (bx, by, bz, bn) = (b.x.0, b.y.0, b.z.0, b.n.0);
         let cx = _mm256_fmsub_pd(ay, bz, _mm256_mul_pd(az, by));
@@ -128,12 +136,16 @@ impl Wide for Avx2 {
                     _mm256_mul_pd(_mm256_mul_pd(n12, _mm256_blendv_pd(ahead, one, abreast)), q);
                 (num, den, outside)
             };
+            // A degenerate edge has zero circulation ([`RingGrid`]), so that the cut-off's
+            // finite factor times it adds exactly nothing; Vatistas' factor is 0/0 there.
+            let outside = if MODEL != 0 && l2 == 0.0 {
+                zero
+            } else {
+                outside
+            };
             _mm256_and_pd(outside, _mm256_div_pd(num, den))
         };
-        let w = _mm256_mul_pd(w, _mm256_set1_pd(g));
-        acc[0] = Self(_mm256_fmadd_pd(w, cx, acc[0].0));
-        acc[1] = Self(_mm256_fmadd_pd(w, cy, acc[1].0));
-        acc[2] = Self(_mm256_fmadd_pd(w, cz, acc[2].0));
+        (Self(w), [Self(cx), Self(cy), Self(cz)])
     }
 }
 

@@ -51,6 +51,21 @@ impl Wide for Avx512 {
         Self(_mm512_add_pd(self.0, other.0))
     }
 
+    #[inline(always)]
+    unsafe fn mul(self, other: Self) -> Self {
+        Self(_mm512_mul_pd(self.0, other.0))
+    }
+
+    #[inline(always)]
+    unsafe fn mul_add(self, m: Self, a: Self) -> Self {
+        Self(_mm512_fmadd_pd(self.0, m.0, a.0))
+    }
+
+    #[inline(always)]
+    unsafe fn neg_mul_add(self, m: Self, a: Self) -> Self {
+        Self(_mm512_fnmadd_pd(self.0, m.0, a.0))
+    }
+
     /// The node distance from `vrsqrt14pd`, refined ([`rsqrt_correction`]). For Mook's
     /// cut-off a distance within the core radius (`|r|² <= rc2`) is given as zero.
     #[inline(always)]
@@ -85,11 +100,9 @@ impl Wide for Avx512 {
     unsafe fn edge<const MODEL: u8, const CLEAR: bool>(
         a: &Reach<Self>,
         b: &Reach<Self>,
-        g: f64,
         l2: f64,
         rc2: f64,
-        acc: &mut [Self; 3],
-    ) {
+    ) -> (Self, [Self; 3]) {
         let (ax, ay, az, an) = (a.x.0, a.y.0, a.z.0, a.n.0);
         let (bx, by, bz, bn) = (b.x.0, b.y.0, b.z.0, b.n.0);
         let cx = _mm512_fmsub_pd(ay, bz, _mm512_mul_pd(az, by));
@@ -147,10 +160,7 @@ impl Wide for Avx512 {
             };
             _mm512_maskz_div_pd(outside, num, den)
         };
-        let w = _mm512_mul_pd(w, _mm512_set1_pd(g));
-        acc[0] = Self(_mm512_fmadd_pd(w, cx, acc[0].0));
-        acc[1] = Self(_mm512_fmadd_pd(w, cy, acc[1].0));
-        acc[2] = Self(_mm512_fmadd_pd(w, cz, acc[2].0));
+        (Self(w), [Self(cx), Self(cy), Self(cz)])
     }
 }
 

@@ -21,7 +21,7 @@
 
 #[cfg(target_arch = "x86_64")]
 use super::{avx2, avx512};
-use super::{CoreModel, RingGrid, FOUR_PI_INV};
+use super::{CoreModel, RingGrid, WideEdge, FOUR_PI_INV};
 
 // No closures in this file: a closure does not take its entry point's target features, so
 // the intrinsics in it would not be inlined (measured: eight times slower).
@@ -39,6 +39,12 @@ pub(super) struct Reach<W> {
 
 /// One register of `f64` lanes and the Biot–Savart edge formula on it.
 ///
+/// The formula is split as `Γ w (r_a × r_b)`, and `r_a × r_b = e × r_b` with `e = b − a`:
+/// the cross product of the node distance with a vector known before the targets are. On
+/// the lattice, with Mook's cut-off, the two edges that end on each node then share one
+/// cross product, `(Σ w_k Γ_k e_k) × r_b`, with `Γ_k e_k` broadcast: three operations per
+/// edge fewer than a cross product of distances per edge.
+///
 /// # Safety
 /// Every method needs the CPU features of its implementation; they are called only from entry
 /// points compiled with those features, into which they are inlined. `load` and `store` need
@@ -52,19 +58,25 @@ pub(super) trait Wide: Copy {
     /// Into the first [`Self::LANES`] values of `v`.
     unsafe fn store(self, v: &mut [f64]);
     unsafe fn add(self, other: Self) -> Self;
+    unsafe fn mul(self, other: Self) -> Self;
+    /// `self · m + a`, fused.
+    unsafe fn mul_add(self, m: Self, a: Self) -> Self;
+    /// `a − self · m`, fused.
+    unsafe fn neg_mul_add(self, m: Self, a: Self) -> Self;
     /// The targets `t` (x, y, z) to the node `p` (broadcast), core radius `sqrt(rc2)`.
     unsafe fn reach<const MODEL: u8>(t: &[Self; 3], p: &[Self; 3], rc2: f64) -> Reach<Self>;
-    /// Adds edge `a → b` of circulation `g` and squared length `l2` to `acc` (without 1/4π),
-    /// Mook (`MODEL` 0) or Vatistas (2) core; with `CLEAR` (Mook only) every lane is clear of
-    /// the edge ([`super::pair_factor`]'s `CLEAR`).
+    /// The factor `w` of edge `a → b` of squared length `l2` and `r_a × r_b`: the edge
+    /// induces `Γ w (r_a × r_b)` (without 1/4π), Mook (`MODEL` 0, `w` zero where cut off) or
+    /// Vatistas (2) core; with `CLEAR` (Mook only) every lane is clear of the edge
+    /// ([`super::pair_factor`]'s `CLEAR`). A caller that does not use the cross product
+    /// leaves it uncomputed where `w` does not need it (the clear path): the functions are
+    /// inlined and the dead operations dropped.
     unsafe fn edge<const MODEL: u8, const CLEAR: bool>(
         a: &Reach<Self>,
         b: &Reach<Self>,
-        g: f64,
         l2: f64,
         rc2: f64,
-        acc: &mut [Self; 3],
-    );
+    ) -> (Self, [Self; 3]);
 }
 
 /// The entry points of one [`Wide`] type `$w`, compiled with the target features `$f`, with
@@ -203,17 +215,78 @@ unsafe fn reach_all<W: Wide, const H: usize, const MODEL: u8>(
     r
 }
 
+/// Adds to `acc` the velocity (without 1/4π) of edge `a → b` of circulation `g` and squared
+/// length `l2`: `Γ w (r_a × r_b)` ([`Wide::edge`]).
 #[inline(always)]
-unsafe fn edges<W: Wide, const H: usize, const MODEL: u8, const CLEAR: bool>(
-    a: &[Reach<W>; H],
-    b: &[Reach<W>; H],
-    (g, l2): (f64, f64),
+unsafe fn add_edge<W: Wide, const MODEL: u8, const CLEAR: bool>(
+    a: &Reach<W>,
+    b: &Reach<W>,
+    g: f64,
+    l2: f64,
+    rc2: f64,
+    acc: &mut [W; 3],
+) {
+    let (w, c) = W::edge::<MODEL, CLEAR>(a, b, l2, rc2);
+    let gw = w.mul(W::splat(g));
+    for (ad, cd) in acc.iter_mut().zip(c) {
+        *ad = gw.mul_add(cd, *ad);
+    }
+}
+
+/// One lattice edge that ends on a node: its first node's distances, and the edge.
+type EdgeFrom<'a, W, const H: usize> = (&'a [Reach<W>; H], &'a WideEdge);
+
+/// Adds to `acc` the velocity (without 1/4π) of the `N` edges `from` that end on the node at
+/// distances `here`. For Mook's cut-off as `(Σ w_k Γ_k e_k) × r_here`, its clear path
+/// taking no cross product per edge; for Vatistas' core, which needs each edge's cross
+/// product anyway, edge by edge ([`add_edge`]).
+#[inline(always)]
+unsafe fn edges_into<
+    W: Wide,
+    const H: usize,
+    const MODEL: u8,
+    const CLEAR: bool,
+    const N: usize,
+>(
+    here: &[Reach<W>; H],
+    from: [EdgeFrom<W, H>; N],
     rc2: f64,
     acc: &mut [[W; 3]; H],
 ) {
-    for h in 0..H {
-        W::edge::<MODEL, CLEAR>(&a[h], &b[h], g, l2, rc2, &mut acc[h]);
+    if MODEL != 0 {
+        for h in 0..H {
+            for (a, e) in &from {
+                add_edge::<W, MODEL, CLEAR>(&a[h], &here[h], e.g, e.l2, rc2, &mut acc[h]);
+            }
+        }
+        return;
     }
+    let mut ge = [[W::splat(0.0); 3]; N];
+    for (gk, (_, e)) in ge.iter_mut().zip(&from) {
+        *gk = [W::splat(e.ge[0]), W::splat(e.ge[1]), W::splat(e.ge[2])];
+    }
+    for h in 0..H {
+        let mut q = [W::splat(0.0); 3];
+        for (k, ((a, e), gk)) in from.iter().zip(&ge).enumerate() {
+            let (w, _) = W::edge::<MODEL, CLEAR>(&a[h], &here[h], e.l2, rc2);
+            for (qd, gd) in q.iter_mut().zip(gk) {
+                *qd = if k == 0 {
+                    w.mul(*gd)
+                } else {
+                    w.mul_add(*gd, *qd)
+                };
+            }
+        }
+        cross_add(&q, &here[h], &mut acc[h]);
+    }
+}
+
+/// `acc += q × r`.
+#[inline(always)]
+unsafe fn cross_add<W: Wide>(q: &[W; 3], r: &Reach<W>, acc: &mut [W; 3]) {
+    acc[0] = q[1].mul_add(r.z, q[2].neg_mul_add(r.y, acc[0]));
+    acc[1] = q[2].mul_add(r.x, q[0].neg_mul_add(r.z, acc[1]));
+    acc[2] = q[0].mul_add(r.y, q[1].neg_mul_add(r.x, acc[2]));
 }
 
 /// Node row `i` of `grid`: its first node, then its other nodes, each with the spanwise edge
@@ -237,36 +310,26 @@ unsafe fn add_row<W: Wide, const H: usize, const MODEL: u8, const CLEAR: bool>(
         &grid.y[nodes.clone()],
         &grid.z[nodes],
     );
-    let (gs, ls) = (
-        &grid.g_span[i * c..(i + 1) * c],
-        &grid.l2_span[i * c..(i + 1) * c],
-    );
+    let span = &grid.wide_span[i * c..(i + 1) * c];
     let mut left = reach_all::<W, H, MODEL>(t, x[0], y[0], z[0], rc2);
-    let rest = x[1..]
-        .iter()
-        .zip(&y[1..])
-        .zip(&z[1..])
-        .zip(gs.iter().zip(ls));
+    let rest = x[1..].iter().zip(&y[1..]).zip(&z[1..]).zip(span);
     if i == 0 {
         row.clear();
         row.push(left);
-        for (((x, y), z), (g, l2)) in rest {
+        for (((x, y), z), e) in rest {
             let here = reach_all::<W, H, MODEL>(t, *x, *y, *z, rc2);
-            edges::<W, H, MODEL, CLEAR>(&left, &here, (*g, *l2), rc2, acc);
+            edges_into::<W, H, MODEL, CLEAR, 1>(&here, [(&left, e)], rc2, acc);
             row.push(here);
             left = here;
         }
         return;
     }
-    let above = (i - 1) * c1..i * c1;
-    let (gc, lc) = (&grid.g_chord[above.clone()], &grid.l2_chord[above]);
-    edges::<W, H, MODEL, CLEAR>(&row[0], &left, (gc[0], lc[0]), rc2, acc);
+    let chord = &grid.wide_chord[(i - 1) * c1..i * c1];
+    edges_into::<W, H, MODEL, CLEAR, 1>(&left, [(&row[0], &chord[0])], rc2, acc);
     row[0] = left;
-    let chords = gc[1..].iter().zip(&lc[1..]).zip(row[1..].iter_mut());
-    for ((((x, y), z), (g, l2)), ((gc, lc), up)) in rest.zip(chords) {
+    for ((((x, y), z), e), (ec, up)) in rest.zip(chord[1..].iter().zip(row[1..].iter_mut())) {
         let here = reach_all::<W, H, MODEL>(t, *x, *y, *z, rc2);
-        edges::<W, H, MODEL, CLEAR>(&left, &here, (*g, *l2), rc2, acc);
-        edges::<W, H, MODEL, CLEAR>(up, &here, (*gc, *lc), rc2, acc);
+        edges_into::<W, H, MODEL, CLEAR, 2>(&here, [(&left, e), (&*up, ec)], rc2, acc);
         *up = here;
         left = here;
     }
@@ -407,7 +470,7 @@ pub(super) unsafe fn add_leaf<W: Wide, const MODEL: u8, const CLEAR: bool>(
         let mut sum = [W::splat(0.0); 3];
         for (((a, b), g), l2) in leaf.a.iter().zip(leaf.b).zip(leaf.g).zip(leaf.l2) {
             let (a, b) = (stored::<W>(s, *a, h), stored::<W>(s, *b, h));
-            W::edge::<MODEL, CLEAR>(&a, &b, *g, *l2, rc2, &mut sum);
+            add_edge::<W, MODEL, CLEAR>(&a, &b, *g, *l2, rc2, &mut sum);
         }
         for (ad, sd) in acc.iter_mut().zip(sum) {
             let v = &mut ad[h * W::LANES..];
