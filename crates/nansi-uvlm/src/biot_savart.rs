@@ -730,7 +730,9 @@ pub struct RingGrid {
     g_chord: Vec<f64>,
     l2_span: Vec<f64>,
     l2_chord: Vec<f64>,
-    /// The spanwise and chordwise edges again, as the vectorised kernels read them.
+    /// The spanwise and chordwise edges again, as the vectorised kernels read them: one
+    /// record per edge, where the portable kernel, vectorised over edges, reads each field's
+    /// slice above.
     wide_span: Vec<WideEdge>,
     wide_chord: Vec<WideEdge>,
     /// Per node row `i`: the bounds of the nodes of rows `i − 1` and `i`, which hold the
@@ -884,17 +886,15 @@ impl RingGrid {
     /// edge vectors.
     fn finished(mut self) -> Self {
         self.bands = (0..=self.rows).map(|i| self.band(i)).collect();
-        let mut span = Vec::with_capacity(self.segment_count());
-        self.for_each_edge(|a, b, g| {
-            let e = crate::vec3::sub(b, a);
-            span.push(WideEdge {
-                g,
-                l2: dot(e, e),
-                ge: e.map(|x| g * x),
-            })
-        });
-        self.wide_chord = span.split_off(self.g_span.len());
-        self.wide_span = span;
+        let mut ge = Vec::with_capacity(self.segment_count());
+        self.for_each_edge(|a, b, g| ge.push(crate::vec3::sub(b, a).map(|x| g * x)));
+        let g = self.g_span.iter().chain(&self.g_chord);
+        let l2 = self.l2_span.iter().chain(&self.l2_chord);
+        let mut edges: Vec<WideEdge> = (g.zip(l2).zip(ge))
+            .map(|((&g, &l2), ge)| WideEdge { g, l2, ge })
+            .collect();
+        self.wide_chord = edges.split_off(self.g_span.len());
+        self.wide_span = edges;
         self
     }
 

@@ -134,14 +134,8 @@ impl Wide for Avx2 {
                 let one = _mm256_set1_pd(1.0);
                 let den =
                     _mm256_mul_pd(_mm256_mul_pd(n12, _mm256_blendv_pd(ahead, one, abreast)), q);
-                (num, den, outside)
-            };
-            // A degenerate edge has zero circulation ([`RingGrid`]), so that the cut-off's
-            // finite factor times it adds exactly nothing; Vatistas' factor is 0/0 there.
-            let outside = if MODEL != 0 && l2 == 0.0 {
-                zero
-            } else {
-                outside
+                // A degenerate edge (zero circulation in a [`RingGrid`]) is 0/0 here.
+                (num, den, if l2 == 0.0 { zero } else { outside })
             };
             _mm256_and_pd(outside, _mm256_div_pd(num, den))
         };

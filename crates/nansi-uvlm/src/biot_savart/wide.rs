@@ -42,8 +42,8 @@ pub(super) struct Reach<W> {
 /// The formula is split as `Γ w (r_a × r_b)`, and `r_a × r_b = e × r_b` with `e = b − a`:
 /// the cross product of the node distance with a vector known before the targets are. On
 /// the lattice, with Mook's cut-off, the two edges that end on each node then share one
-/// cross product, `(Σ w_k Γ_k e_k) × r_b`, with `Γ_k e_k` broadcast: three operations per
-/// edge fewer than a cross product of distances per edge.
+/// cross product, `(Σ w_k Γ_k e_k) × r_b`, with `Γ_k e_k` broadcast: six operations per
+/// edge instead of ten (a cross product of distances, `Γ w`, and three multiply-adds).
 ///
 /// # Safety
 /// Every method needs the CPU features of its implementation; they are called only from entry
