@@ -10,7 +10,7 @@
 //! tolerances, or only the given ones (for profiling).
 
 use nansi_uvlm::biot_savart::{add_grid_velocities, RingGrid};
-use nansi_uvlm::{CoreModel, Induction, InductionParams};
+use nansi_uvlm::{CoreModel, Induction, InductionParams, Purpose};
 use std::time::Instant;
 
 /// A wake sheet of `rows x cols` rings, 0.5 m panels, with a tip roll-up (nodes wound about
@@ -94,7 +94,7 @@ fn main() {
                 tolerance,
                 ..Default::default()
             };
-            let ev = p.evaluator(1, model);
+            let ev = p.evaluator(1, model, Purpose::Surface);
             let (t_tree, c_tree) = best_of(2, || {
                 let mut all = vec![[0.0; 3]; targets.len()];
                 ev.add_velocities(&[&grid], model, rc, &targets, &mut all);

@@ -77,8 +77,10 @@ pub struct InductionParams {
     /// Evaluator. Default [`Induction::Auto`].
     pub method: Induction,
     /// Requested relative RMS error of the tree code's induced velocities against direct
-    /// summation \[-\], > 0. Default 1e-7: with it the lift histories of the rigid free-wake
-    /// tests (rect-ar8, a HALE-like half wing) move by less than 1e-7 relative (9.0e-9, 4.7e-8).
+    /// summation at control and load points ([`Purpose::Surface`]) \[-\], > 0. Default 1e-7:
+    /// with it (and [`Self::advance_tolerance`]'s default) the lift histories of the rigid
+    /// free-wake tests (rect-ar8, a HALE-like half wing) move by less than 1e-7 relative
+    /// (9.8e-9, 4.8e-8).
     /// With Mook's cut-off, which acts on the distance to each segment, it is met for cores up
     /// to at least half a panel (on a rolled-up wake with the cut-off at half a panel: 0.49x the
     /// tolerance at 1e-5, 0.31x at 1e-7). The smooth cores act on the distance to each segment's infinite
@@ -86,6 +88,17 @@ pub struct InductionParams {
     /// met for those cores up to about a tenth of a panel; at half a panel the error is
     /// 1.5-2.6x the tolerance at 1e-5 and 6-9x at 1e-7 (`tests/tree_induction.rs`).
     pub tolerance: f64,
+    /// [`Self::tolerance`] for the velocities at the free wake's own nodes
+    /// ([`Purpose::WakeAdvance`]) \[-\], > 0. Default 1e-5. These only move the wake, by
+    /// `v dt` a step: an error in them shifts the wake's nodes, which the surface sees at a
+    /// distance, where one in the velocities at control points changes the circulations at
+    /// once: on an AR 8 wing, 1e-3 here moves the lift by 6.4e-8 relative, 1e-3 at the surface
+    /// by 4.9e-5 (`tests/tree_runs.rs`). Measured against direct summation, with the surface at
+    /// 1e-7 (advance at 1e-7, then 1e-5): rect-ar8 lift 9.1e-9, then 9.8e-9; the HALE-like
+    /// half wing 4.7e-8, then 4.8e-8; the coupled HALE's first 10 s, lift 7.1e-7 both (the
+    /// floor of the coupling's own convergence), tip deflection 1.2e-7, then 5.9e-8. The
+    /// wake's advance is the largest evaluation of a free-wake run (`crates/nansi-uvlm/BENCHMARKS.md`).
+    pub advance_tolerance: f64,
     /// Segments (images included) of the wake rows behind the first from which
     /// [`Induction::Auto`] uses the tree code \[-\], >= 1. Default 8000. Those rows do not move
     /// within a time step, so their tree is built once per step and serves the right-hand sides
@@ -99,6 +112,7 @@ impl Default for InductionParams {
         Self {
             method: Induction::Auto,
             tolerance: 1e-7,
+            advance_tolerance: 1e-5,
             auto_min_segments: 8000,
         }
     }
@@ -108,11 +122,20 @@ impl InductionParams {
     /// Checks every field.
     pub fn validate(&self) -> Result<()> {
         positive("wake.induction_tolerance", self.tolerance)?;
+        positive("wake.induction_advance_tolerance", self.advance_tolerance)?;
         crate::error::count("wake.induction_auto_min_segments", self.auto_min_segments)?;
         Ok(())
     }
 
-    /// Barnes–Hut opening ratio for the tolerance and the core `model`,
+    /// The requested error of the velocities for `purpose` \[-\].
+    pub fn tolerance_for(&self, purpose: Purpose) -> f64 {
+        match purpose {
+            Purpose::Surface => self.tolerance,
+            Purpose::WakeAdvance => self.advance_tolerance,
+        }
+    }
+
+    /// Barnes–Hut opening ratio for the tolerance of `purpose` and the core `model`,
     /// `θ = (tolerance / C)^(1/6)`, at most 0.7. On the tests' wakes (random, clustered,
     /// rolled-up, at tolerances 1e-3 to 1e-7) the RMS error of the hexadecapole expansion with
     /// Mook's cut-off is `C θ⁶` with `C` from 0.0006 to 0.012 (0.0033 on the benchmark's wake
@@ -120,19 +143,24 @@ impl InductionParams {
     /// whose infinite line passes within `rc` of a target, however far away, an error the
     /// expansion cannot see (on the benchmark's sheet, with the cut-off then also acting on
     /// the line, `C = 0.04` gave 1.14e-7 at a tolerance of 1e-7).
-    pub fn opening_ratio(&self, model: CoreModel) -> f64 {
+    pub fn opening_ratio(&self, purpose: Purpose, model: CoreModel) -> f64 {
         let c = match model {
             CoreModel::MookCutoff => 0.02,
             CoreModel::LambOseen | CoreModel::Vatistas2 => 0.1,
         };
-        (self.tolerance / c).powf(1.0 / 6.0).min(0.7)
+        (self.tolerance_for(purpose) / c).powf(1.0 / 6.0).min(0.7)
     }
 
-    /// The evaluator for a step whose wake rows behind the first have `fixed_segments`
-    /// segments, with vortex core `model`.
-    pub fn evaluator(&self, fixed_segments: usize, model: CoreModel) -> Evaluator {
+    /// The evaluator of the velocities for `purpose` in a step whose wake rows behind the
+    /// first have `fixed_segments` segments, with vortex core `model`.
+    pub fn evaluator(
+        &self,
+        fixed_segments: usize,
+        model: CoreModel,
+        purpose: Purpose,
+    ) -> Evaluator {
         let tree = Evaluator::Tree {
-            theta: self.opening_ratio(model),
+            theta: self.opening_ratio(purpose, model),
         };
         match self.method {
             Induction::Direct => Evaluator::Direct,
@@ -141,6 +169,16 @@ impl InductionParams {
             Induction::Auto => Evaluator::Direct,
         }
     }
+}
+
+/// What induced velocities are for, which sets the tolerance they are evaluated to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Purpose {
+    /// At control and load points: they set the circulations and the loads
+    /// ([`InductionParams::tolerance`]).
+    Surface,
+    /// At the free wake's nodes, which they move ([`InductionParams::advance_tolerance`]).
+    WakeAdvance,
 }
 
 /// The seam between induced-velocity evaluators: each adds to `out[i]` the velocity \[m/s\]

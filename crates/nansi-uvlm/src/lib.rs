@@ -79,7 +79,7 @@ pub use biot_savart::{CoreModel, CoreRadius, RingGrid, SegmentSet, VortexCore};
 pub use error::{Result, UvlmError};
 pub use flow::{Abscissa, Atmosphere, FlowField, Freestream, GustProfile, TravelingGust};
 pub use frequency::{FrequencyUvlm, SurfaceMotion};
-pub use induction::{Evaluator, Induction, InductionParams};
+pub use induction::{Evaluator, Induction, InductionParams, Purpose};
 pub use kinematics::{RigidMotion, Signal};
 pub use lattice::{Camber, Lattice, PanelGeometry, Spacing, Station, WingGeometry};
 pub use loads::{Coefficients, Loads, Reference, Spanwise};

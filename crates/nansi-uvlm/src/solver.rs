@@ -14,7 +14,7 @@
 use crate::biot_savart::{RingGrid, RingLattice, VortexCore};
 use crate::error::{count, finite, invalid, positive, Result, UvlmError};
 use crate::flow::FlowField;
-use crate::induction::{Evaluator, InductionParams, TreeCache};
+use crate::induction::{Evaluator, InductionParams, Purpose, TreeCache};
 use crate::lattice::{Lattice, PanelGeometry};
 use crate::loads::{load_fraction, Loads};
 use crate::vec3::{add, cross, dot, norm, scale, station, sub, V3};
@@ -458,9 +458,14 @@ impl Uvlm {
     /// faces column `cols - 1 - j` across y = 0: when the vortex system and the targets are
     /// their own mirror image ([`UvlmParams::mirror_evaluation`]), only one half of the targets
     /// is evaluated.
-    fn induced(&mut self, targets: &[V3], with_bound: bool, layout: &[(usize, usize)]) -> Vec<V3> {
+    fn induced(
+        &mut self,
+        targets: &[V3],
+        (with_bound, purpose): (bool, Purpose),
+        layout: &[(usize, usize)],
+    ) -> Vec<V3> {
         if self.params.symmetry || !self.params.mirror_evaluation {
-            return self.induced_all(targets, with_bound);
+            return self.induced_all(targets, with_bound, purpose);
         }
         let pairs = mirror_pairs(layout);
         debug_assert_eq!(targets.len(), pairs.len());
@@ -472,13 +477,16 @@ impl Uvlm {
                 .all(|(t, &m)| mirrored(*t, targets[m], tol))
         };
         if !(self.self_mirrored(with_bound, tol) && symmetric_targets()) {
-            return self.induced_all(targets, with_bound);
+            return self.induced_all(targets, with_bound, purpose);
         }
         self.mirrored_evaluations += 1;
         let half: Vec<usize> = (0..targets.len()).filter(|&k| pairs[k] >= k).collect();
         let points: Vec<V3> = half.iter().map(|&k| targets[k]).collect();
         let mut v = vec![[0.0; 3]; targets.len()];
-        for (&k, w) in half.iter().zip(self.induced_all(&points, with_bound)) {
+        for (&k, w) in half
+            .iter()
+            .zip(self.induced_all(&points, with_bound, purpose))
+        {
             v[k] = w;
             if pairs[k] != k {
                 v[pairs[k]] = [w[0], -w[1], w[2]];
@@ -514,14 +522,17 @@ impl Uvlm {
     /// one lattice. Tree: the bound rings and wake row 0, which move with the surface, in a tree
     /// of their own; the rows behind, fixed within the step, in the tree kept in
     /// `fixed_wake` (built once per step, not once per evaluation).
-    fn induced_all(&mut self, targets: &[V3], with_bound: bool) -> Vec<V3> {
+    fn induced_all(&mut self, targets: &[V3], with_bound: bool, purpose: Purpose) -> Vec<V3> {
         let mut v = vec![[0.0; 3]; targets.len()];
         let (model, rc) = (self.params.core.model, self.core_radius_m);
         let rows = self.wake.rows();
         let behind = rows.saturating_sub(1);
         let images = if self.params.symmetry { 2 } else { 1 };
         let fixed_segments = RingGrid::edge_count(behind, self.panels.ns) * images;
-        let evaluator = self.params.induction.evaluator(fixed_segments, model);
+        let evaluator = self
+            .params
+            .induction
+            .evaluator(fixed_segments, model, purpose);
         // Direct: every row here; tree: the rows that move with the surface here, the rest from
         // the kept tree.
         let moving = match evaluator {
@@ -553,7 +564,11 @@ impl Uvlm {
     /// Right-hand side of Eq. 13 with the current wake.
     fn rhs(&mut self, t: f64, flow: &dyn FlowField) -> Result<Vec<f64>> {
         let layout = [(self.panels.nc, self.panels.ns)];
-        let vw = self.induced(&self.panels.control_points.clone(), false, &layout);
+        let vw = self.induced(
+            &self.panels.control_points.clone(),
+            (false, Purpose::Surface),
+            &layout,
+        );
         let p = &self.panels;
         (0..p.control_points.len())
             .map(|i| {
@@ -682,7 +697,7 @@ impl Uvlm {
                 None => targets.len(),
             };
             let layout = [(free / (self.panels.ns + 1), self.panels.ns + 1)];
-            let vi = self.induced(&targets[..free], true, &layout);
+            let vi = self.induced(&targets[..free], (true, Purpose::WakeAdvance), &layout);
             for (v, w) in vel.iter_mut().zip(vi) {
                 *v = add(*v, w);
             }
@@ -786,7 +801,7 @@ impl Uvlm {
             })
             .collect();
         let at: Vec<V3> = stations.iter().map(|s| s.1).collect();
-        let vind = self.induced(&at, true, &[(nc, ns), (nc, ns + 1)]);
+        let vind = self.induced(&at, (true, Purpose::Surface), &[(nc, ns), (nc, ns + 1)]);
         let p = &self.panels;
         let g = |i: usize, j: usize| self.gamma[i * ns + j];
         let mut force = vec![[0.0; 3]; nc * ns];

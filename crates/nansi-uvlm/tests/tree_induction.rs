@@ -119,7 +119,7 @@ fn tree_error(case: &Case, tolerance: f64, model: CoreModel) -> (f64, f64) {
         ..Default::default()
     };
     let mut tree = vec![[0.0; 3]; case.targets.len()];
-    params.evaluator(1, model).add_velocities(
+    params.evaluator(1, model, Purpose::Surface).add_velocities(
         &[&case.grid],
         model,
         case.rc,

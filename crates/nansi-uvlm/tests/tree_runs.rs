@@ -80,3 +80,58 @@ fn half_wing_with_symmetry_tree_equals_direct() {
     println!("half wing: largest relative CL difference tree vs direct {diff:.2e}");
     assert!(diff < 1e-6, "{diff}");
 }
+
+/// Wake nodes and vertical force history of `cases/rect-ar8.toml`'s wing on 4 x 16 panels, 60 steps, on
+/// the tree code with the tolerances `(surface, advance)`.
+fn ar8_on_tree((surface, advance): (f64, f64)) -> (Vec<[f64; 3]>, Vec<f64>) {
+    let wing = WingGeometry::rectangular(8.0, 1.0, 4, 16);
+    let lattice = Lattice::from_geometry(&wing).unwrap();
+    let fs = Freestream::from_alpha(10.0, 5f64.to_radians()).unwrap();
+    let params = UvlmParams {
+        max_wake_rows: 60,
+        induction: InductionParams {
+            method: Induction::Tree,
+            tolerance: surface,
+            advance_tolerance: advance,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let mut s = Uvlm::new(lattice, params).unwrap();
+    let dt = 0.025;
+    let cl = (1..=60)
+        .map(|n| s.step(n as f64 * dt, dt, &fs).unwrap().total_force_n()[2])
+        .collect();
+    (s.wake().nodes().to_vec(), cl)
+}
+
+/// The advance tolerance is the accuracy of the wake's own velocities alone, and the lift is
+/// less sensitive to it than to the surface's: with one of the two loosened from 1e-7 to
+/// 1e-3, the wake moves either way, and the lift moves less when it is the advance's.
+#[test]
+fn the_advance_tolerance_acts_on_the_wake_alone() {
+    let exact = ar8_on_tree((1e-7, 1e-7));
+    let advance = ar8_on_tree((1e-7, 1e-3));
+    let surface = ar8_on_tree((1e-3, 1e-7));
+    let moved = |(w, _): &(Vec<[f64; 3]>, Vec<f64>)| {
+        w.iter()
+            .zip(&exact.0)
+            .map(|(p, q)| (0..3).map(|k| (p[k] - q[k]).abs()).fold(0.0, f64::max))
+            .fold(0.0, f64::max)
+    };
+    let lift = |(_, l): &(Vec<[f64; 3]>, Vec<f64>)| {
+        let scale = exact.1.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        l.iter()
+            .zip(&exact.1)
+            .map(|(a, b)| (a - b).abs() / scale)
+            .fold(0.0, f64::max)
+    };
+    let (da, ds) = (lift(&advance), lift(&surface));
+    println!(
+        "loosened advance: wake {:.2e} m, lift {da:.2e}; loosened surface: wake {:.2e} m, lift {ds:.2e}",
+        moved(&advance),
+        moved(&surface)
+    );
+    assert!(moved(&advance) > 0.0 && moved(&surface) > 0.0);
+    assert!(da < ds, "advance {da:.3e}, surface {ds:.3e}");
+}

@@ -188,9 +188,14 @@ pub struct WakeSpec {
     /// summation) or `"tree"` (Barnes–Hut tree code) for the wake's induced velocities.
     #[serde(default)]
     pub induction: nansi_uvlm::Induction,
-    /// Relative RMS error the tree code may make in induced velocities. Default 1e-7.
+    /// Relative RMS error the tree code may make in the induced velocities at control and
+    /// load points. Default 1e-7.
     #[serde(default = "induction_tolerance")]
     pub induction_tolerance: f64,
+    /// Relative RMS error the tree code may make in the induced velocities that move the free
+    /// wake's nodes. Default 1e-5.
+    #[serde(default = "induction_advance_tolerance")]
+    pub induction_advance_tolerance: f64,
     /// A whole wing that is its own mirror image about y = 0 (symmetric flow, no
     /// `aero.symmetry`) evaluates induced velocities on one half and mirrors them. Default
     /// true; false lets round-off seed asymmetric wake instabilities.
@@ -199,7 +204,11 @@ pub struct WakeSpec {
 }
 
 fn induction_tolerance() -> f64 {
-    1e-7
+    nansi_uvlm::InductionParams::default().tolerance
+}
+
+fn induction_advance_tolerance() -> f64 {
+    nansi_uvlm::InductionParams::default().advance_tolerance
 }
 
 impl Default for WakeSpec {
@@ -212,6 +221,7 @@ impl Default for WakeSpec {
             core_radius_panel_fraction: core_fraction(),
             induction: Default::default(),
             induction_tolerance: induction_tolerance(),
+            induction_advance_tolerance: induction_advance_tolerance(),
             mirror_evaluation: true,
         }
     }

@@ -106,6 +106,7 @@ pub const RANGES: &[Range] = &[
     r("wake.free_rows", 1.0, 1e6),
     r("wake.core_radius_panel_fraction", 0.0, 10.0),
     r("wake.induction_tolerance", 1e-15, 0.1),
+    r("wake.induction_advance_tolerance", 1e-15, 0.1),
     r("stall.reynolds", 1.0, 1e10),
     r("stall.linear_range_deg", -90.0, 90.0),
     r("motion.plunge_amplitude_m", -1e3, 1e3),

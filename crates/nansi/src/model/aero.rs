@@ -510,6 +510,7 @@ pub(crate) fn uvlm_params(
         induction: nansi_uvlm::InductionParams {
             method: w.induction,
             tolerance: w.induction_tolerance,
+            advance_tolerance: w.induction_advance_tolerance,
             ..Default::default()
         },
         mirror_evaluation: w.mirror_evaluation,
