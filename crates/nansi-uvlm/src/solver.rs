@@ -461,7 +461,8 @@ impl Uvlm {
     fn induced(
         &mut self,
         targets: &[V3],
-        (with_bound, purpose): (bool, Purpose),
+        with_bound: bool,
+        purpose: Purpose,
         layout: &[(usize, usize)],
     ) -> Vec<V3> {
         if self.params.symmetry || !self.params.mirror_evaluation {
@@ -566,7 +567,8 @@ impl Uvlm {
         let layout = [(self.panels.nc, self.panels.ns)];
         let vw = self.induced(
             &self.panels.control_points.clone(),
-            (false, Purpose::Surface),
+            false,
+            Purpose::Surface,
             &layout,
         );
         let p = &self.panels;
@@ -697,7 +699,7 @@ impl Uvlm {
                 None => targets.len(),
             };
             let layout = [(free / (self.panels.ns + 1), self.panels.ns + 1)];
-            let vi = self.induced(&targets[..free], (true, Purpose::WakeAdvance), &layout);
+            let vi = self.induced(&targets[..free], true, Purpose::WakeAdvance, &layout);
             for (v, w) in vel.iter_mut().zip(vi) {
                 *v = add(*v, w);
             }
@@ -801,7 +803,7 @@ impl Uvlm {
             })
             .collect();
         let at: Vec<V3> = stations.iter().map(|s| s.1).collect();
-        let vind = self.induced(&at, (true, Purpose::Surface), &[(nc, ns), (nc, ns + 1)]);
+        let vind = self.induced(&at, true, Purpose::Surface, &[(nc, ns), (nc, ns + 1)]);
         let p = &self.panels;
         let g = |i: usize, j: usize| self.gamma[i * ns + j];
         let mut force = vec![[0.0; 3]; nc * ns];

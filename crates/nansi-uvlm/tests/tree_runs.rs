@@ -81,8 +81,8 @@ fn half_wing_with_symmetry_tree_equals_direct() {
     assert!(diff < 1e-6, "{diff}");
 }
 
-/// Wake nodes and vertical force history of `cases/rect-ar8.toml`'s wing on 4 x 16 panels, 60 steps, on
-/// the tree code with the tolerances `(surface, advance)`.
+/// Wake nodes and vertical force history of an AR 8 rectangular wing (4 x 16 panels, 10 m/s
+/// at 5 deg, 60 steps) on the tree code with the tolerances `(surface, advance)`.
 fn ar8_on_tree((surface, advance): (f64, f64)) -> (Vec<[f64; 3]>, Vec<f64>) {
     let wing = WingGeometry::rectangular(8.0, 1.0, 4, 16);
     let lattice = Lattice::from_geometry(&wing).unwrap();
@@ -99,15 +99,16 @@ fn ar8_on_tree((surface, advance): (f64, f64)) -> (Vec<[f64; 3]>, Vec<f64>) {
     };
     let mut s = Uvlm::new(lattice, params).unwrap();
     let dt = 0.025;
-    let cl = (1..=60)
+    let lift = (1..=60)
         .map(|n| s.step(n as f64 * dt, dt, &fs).unwrap().total_force_n()[2])
         .collect();
-    (s.wake().nodes().to_vec(), cl)
+    (s.wake().nodes().to_vec(), lift)
 }
 
 /// The advance tolerance is the accuracy of the wake's own velocities alone, and the lift is
-/// less sensitive to it than to the surface's: with one of the two loosened from 1e-7 to
-/// 1e-3, the wake moves either way, and the lift moves less when it is the advance's.
+/// far less sensitive to it than to the surface's: with one of the two loosened from 1e-7 to
+/// 1e-3, the wake moves either way, and the lift moves over a hundred times less when it is
+/// the advance's (measured: 6.4e-8 against 4.9e-5).
 #[test]
 fn the_advance_tolerance_acts_on_the_wake_alone() {
     let exact = ar8_on_tree((1e-7, 1e-7));
@@ -133,5 +134,5 @@ fn the_advance_tolerance_acts_on_the_wake_alone() {
         moved(&surface)
     );
     assert!(moved(&advance) > 0.0 && moved(&surface) > 0.0);
-    assert!(da < ds, "advance {da:.3e}, surface {ds:.3e}");
+    assert!(100.0 * da < ds, "advance {da:.3e}, surface {ds:.3e}");
 }
