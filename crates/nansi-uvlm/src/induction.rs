@@ -40,7 +40,7 @@ use crate::biot_savart::{
     LANES,
 };
 use crate::error::{positive, Result};
-use crate::vec3::{dot, sub, V3};
+use crate::vec3::{add, dot, sub, V3};
 use multiversion::{
     multiversion,
     target::{match_target, target_cfg_f},
@@ -227,21 +227,15 @@ pub(crate) struct TreeCache {
 }
 
 impl TreeCache {
-    /// [`Evaluator::Tree`]'s velocities from the lattices `grids()`, which are a function of
-    /// `key` (nodes \[m\] and circulations \[m²/s\]) alone: with the tree of the last call
-    /// when its key was this one, without building the lattices (a wake of 1e4 rings copied
-    /// and compared at every sub-iteration's evaluations took 4 % of a HALE run).
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn add_velocities(
+    /// The tree of the lattices `grids()`, which are a function of `key` (nodes \[m\] and
+    /// circulations \[m²/s\]) alone: the tree of the last call when its key was this one,
+    /// without building the lattices (a wake of 1e4 rings copied and compared at every
+    /// sub-iteration's evaluations took 4 % of a HALE run).
+    pub(crate) fn tree(
         &mut self,
         key: (&[V3], &[f64]),
         grids: impl FnOnce() -> Vec<RingGrid>,
-        theta: f64,
-        model: CoreModel,
-        rc: f64,
-        targets: &[V3],
-        out: &mut [V3],
-    ) {
+    ) -> &SourceTree {
         let bits = key.0.iter().flatten().chain(key.1).map(|x| x.to_bits());
         let same = self.tree.is_some() && self.key.iter().copied().eq(bits.clone());
         if !same {
@@ -251,9 +245,12 @@ impl TreeCache {
             self.key.clear();
             self.key.extend(bits);
         }
-        if let Some(tree) = &self.tree {
-            tree.add_velocities(theta, model, rc, targets, out);
-        }
+        self.tree.as_ref().expect("built above")
+    }
+
+    /// The kept tree, if any.
+    pub(crate) fn kept(&self) -> Option<&SourceTree> {
+        self.tree.as_ref()
     }
 }
 
@@ -847,7 +844,7 @@ impl NearField {
 /// k-d tree over the segments of ring lattices, nodes in pre-order, with its leaves' segments
 /// for the near field.
 #[derive(Debug)]
-struct SourceTree {
+pub(crate) struct SourceTree {
     nodes: Vec<Node>,
     /// Far field of each node.
     far: Vec<FarField>,
@@ -908,7 +905,7 @@ fn node_count(n: usize) -> usize {
 }
 
 impl SourceTree {
-    fn new(grids: &[&RingGrid]) -> Self {
+    pub(crate) fn new(grids: &[&RingGrid]) -> Self {
         let mut segs: Vec<Segment> = Vec::new();
         let mut node_total = 0;
         for grid in grids {
@@ -1013,40 +1010,104 @@ impl SourceTree {
         targets: &[V3],
         out: &mut [V3],
     ) {
-        let wide = wide::leaf_kernels(model).first().copied();
-        self.add_velocities_on(theta, (model, wide), rc, targets, out);
-    }
-
-    /// [`Self::add_velocities`] with the near field on a kernel vectorised over targets
-    /// (`wide`, one of [`wide::leaf_kernels`]) or on the portable one.
-    fn add_velocities_on(
-        &self,
-        theta: f64,
-        (model, wide): (CoreModel, Option<LeafKernel>),
-        rc: f64,
-        targets: &[V3],
-        out: &mut [V3],
-    ) {
-        if self.nodes.is_empty() || targets.is_empty() {
-            return;
-        }
-        let blocks = TargetBlocks::new(targets);
-        let mut local = vec![[0.0; 3]; targets.len()];
-        local
-            .par_chunks_mut(TARGET_LEAF)
-            .zip(blocks.lanes.par_iter())
-            // One scratch per rayon task, not per block (it is about 100 kB).
-            .for_each_init(
-                || BlockScratch::new(self.near.max_nodes),
-                |scratch, (o, lanes)| add_block(self, theta, (model, wide), rc, lanes, scratch, o),
-            );
-        for (v, &i) in local.iter().zip(&blocks.order) {
-            out[i][0] += v[0];
-            out[i][1] += v[1];
-            out[i][2] += v[2];
-        }
+        add_forest_velocities(&[(self, [0.0; 3])], theta, model, rc, targets, out);
     }
 }
+
+/// Adds to `out[i]` the velocity \[m/s\] induced at `targets[i]` \[m\] by the lattices of several
+/// trees, each built in a frame whose origin is at the offset \[m\] paired with it (a wake's
+/// [`crate::wake::DriftFrame`], or the origin), to the opening ratio `theta`; one traversal
+/// order whatever the thread count.
+pub(crate) fn add_forest_velocities(
+    trees: &[(&SourceTree, V3)],
+    theta: f64,
+    model: CoreModel,
+    rc: f64,
+    targets: &[V3],
+    out: &mut [V3],
+) {
+    let wide = wide::leaf_kernels(model).first().copied();
+    forest_velocities_on(trees, theta, (model, wide), rc, targets, out);
+}
+
+/// [`add_forest_velocities`] with the near field on a kernel vectorised over targets
+/// (`wide`, one of [`wide::leaf_kernels`]) or on the portable one.
+fn forest_velocities_on(
+    trees: &[(&SourceTree, V3)],
+    theta: f64,
+    (model, wide): (CoreModel, Option<LeafKernel>),
+    rc: f64,
+    targets: &[V3],
+    out: &mut [V3],
+) {
+    if targets.is_empty() || trees.iter().all(|(t, _)| t.nodes.is_empty()) {
+        return;
+    }
+    let blocks = TargetBlocks::new(targets);
+    let parts = split_roots(trees, blocks.lanes.len());
+    let count = parts.len();
+    let max_nodes = trees
+        .iter()
+        .map(|(t, _)| t.near.max_nodes)
+        .max()
+        .unwrap_or(0);
+    // Block b's velocities from the subtree parts[r] at task b * count + r.
+    let mut local = vec![[0.0; 3]; blocks.lanes.len() * count * TARGET_LEAF];
+    local
+        .par_chunks_mut(TARGET_LEAF)
+        .enumerate()
+        // One scratch per rayon task, not per block (it is about 100 kB).
+        .for_each_init(
+            || BlockScratch::new(max_nodes),
+            |scratch, (task, o)| {
+                let ((t, root), lanes) = (parts[task % count], &blocks.lanes[task / count]);
+                let (tree, offset) = trees[t];
+                let shifted = lanes.shifted(offset);
+                add_block((tree, root), theta, (model, wide), rc, &shifted, scratch, o)
+            },
+        );
+    for (k, &i) in blocks.order.iter().enumerate() {
+        let (b, lane) = (k / TARGET_LEAF, k % TARGET_LEAF);
+        let mut v = [0.0; 3];
+        for part in local[b * count * TARGET_LEAF..]
+            .chunks(TARGET_LEAF)
+            .take(count)
+        {
+            v = add(v, part[lane]);
+        }
+        out[i] = add(out[i], v);
+    }
+}
+
+/// The subtrees (tree, root node), in order and each in pre-order, over which each target
+/// block's traversal is split so that `blocks` target blocks give at least [`SPLIT_TASKS`]
+/// tasks: a few hundred control or load points are a handful of blocks, which two cores would
+/// otherwise share unevenly. A function of the block count and the trees alone, so the sums do
+/// not depend on the thread count.
+fn split_roots(trees: &[(&SourceTree, V3)], blocks: usize) -> Vec<(usize, usize)> {
+    let mut roots: Vec<(usize, usize)> = (0..trees.len())
+        .filter(|&t| !trees[t].0.nodes.is_empty())
+        .map(|t| (t, 0))
+        .collect();
+    while blocks * roots.len() < SPLIT_TASKS {
+        let next: Vec<(usize, usize)> = roots
+            .iter()
+            .flat_map(|&(t, k)| match trees[t].0.nodes[k].children {
+                Some([l, r]) => vec![(t, l), (t, r)],
+                None => vec![(t, k)],
+            })
+            .collect();
+        if next.len() == roots.len() {
+            break;
+        }
+        roots = next;
+    }
+    roots
+}
+
+/// Tasks of one evaluation below which its target blocks' traversals are split over subtrees
+/// ([`split_roots`]).
+const SPLIT_TASKS: usize = 16;
 
 /// One block of targets as lanes (structure of arrays, padded with copies of its last
 /// target) with its bounding sphere.
@@ -1078,7 +1139,25 @@ impl BlockLanes {
     }
 }
 
-/// Adds the velocity at the targets of one block (`lanes`) to `out`: accepted
+impl BlockLanes {
+    /// The block in a frame whose origin is at `offset` \[m\].
+    fn shifted(&self, offset: V3) -> Self {
+        if offset == [0.0; 3] {
+            return *self;
+        }
+        let [ox, oy, oz] = offset;
+        Self {
+            x: self.x.map(|x| x - ox),
+            y: self.y.map(|y| y - oy),
+            z: self.z.map(|z| z - oz),
+            centre: sub(self.centre, offset),
+            radius: self.radius,
+        }
+    }
+}
+
+/// Adds the velocity at the targets of one block (`lanes`) from the subtree of node `root` to
+/// `out`: accepted
 /// clusters by their far field, other leaves directly, both lane by lane over the block's
 /// targets so that the loops vectorise; a fixed traversal order.
 #[allow(clippy::needless_range_loop)] // the lane index over parallel arrays vectorises
@@ -1088,7 +1167,7 @@ impl BlockLanes {
     "aarch64+neon"
 ))]
 fn add_block(
-    tree: &SourceTree,
+    (tree, root): (&SourceTree, usize),
     theta: f64,
     (model, wide): (CoreModel, Option<LeafKernel>),
     rc: f64,
@@ -1108,7 +1187,7 @@ fn add_block(
     let rc2 = rc * rc;
     // Taken out of the scratch while the leaves use the rest of it; its capacity is kept.
     let mut stack = std::mem::take(&mut scratch.stack);
-    stack.push(0);
+    stack.push(root);
     while let Some(k) = stack.pop() {
         let node = &tree.nodes[k];
         let d = sub(node.centre, lanes.centre);
@@ -1370,7 +1449,14 @@ mod tests {
                 .chain(wide::leaf_kernels(model).into_iter().map(Some))
             {
                 let mut v = vec![[0.0; 3]; targets.len()];
-                tree.add_velocities_on(0.0, (model, wide), 1e-3, &targets, &mut v);
+                forest_velocities_on(
+                    &[(&tree, [0.0; 3])],
+                    0.0,
+                    (model, wide),
+                    1e-3,
+                    &targets,
+                    &mut v,
+                );
                 for (p, vk) in targets.iter().zip(&v) {
                     let (mut r, mut scale) = ([0.0; 3], 0.0);
                     for k in 0..segments.len() {
@@ -1509,6 +1595,98 @@ mod tests {
         }
     }
 
+    /// Trees evaluated together give the sum of their velocities, and a tree built in a frame
+    /// moved by an offset (a drifting wake's) gives at the targets what one built in place
+    /// gives, to the tree's tolerance: a frame's offset must be taken off the targets, not added (the
+    /// sign test), and each tree's velocities counted once. With few targets (3 blocks) the
+    /// traversals are split over subtrees, with many (40 blocks) not.
+    #[test]
+    fn a_tree_in_a_moved_frame_gives_the_velocities_in_place() {
+        let params = InductionParams::default();
+        let (tol, theta) = (
+            params.tolerance,
+            params.opening_ratio(Purpose::Surface, CoreModel::MookCutoff),
+        );
+        let offset = [37.25, -0.5, 3.125];
+        // A second sheet behind the first, given in place and in the moved frame.
+        let far_sheet = |shift: V3| {
+            RingGrid::new(
+                20,
+                12,
+                |i, j| {
+                    let p = [
+                        9.0 + 0.3 * i as f64,
+                        0.25 * j as f64,
+                        0.1 * (i as f64).cos(),
+                    ];
+                    sub(p, shift)
+                },
+                |i, j| 2.0 - 0.07 * (i as f64) + 0.02 * (j as f64),
+                false,
+            )
+        };
+        let (near, far, far_moved) = (sheet(30, 12, 1.0), far_sheet([0.0; 3]), far_sheet(offset));
+        for n in [70, 1280] {
+            let targets: Vec<V3> = (0..n)
+                .map(|k| {
+                    let s = k as f64 / n as f64;
+                    [3.0 * s, 1.1 + 0.4 * s, 0.3 + 0.2 * (7.0 * s).sin()]
+                })
+                .collect();
+            let mut want = vec![[0.0; 3]; n];
+            add_grid_velocities(
+                &[&near, &far],
+                CoreModel::MookCutoff,
+                1e-3,
+                &targets,
+                &mut want,
+            );
+            let (t_near, t_far) = (SourceTree::new(&[&near]), SourceTree::new(&[&far_moved]));
+            let mut got = vec![[0.0; 3]; n];
+            let trees = [(&t_near, [0.0; 3]), (&t_far, offset)];
+            add_forest_velocities(
+                &trees,
+                theta,
+                CoreModel::MookCutoff,
+                1e-3,
+                &targets,
+                &mut got,
+            );
+            let t_in_place = SourceTree::new(&[&far]);
+            let mut in_place = vec![[0.0; 3]; n];
+            let trees = [(&t_near, [0.0; 3]), (&t_in_place, [0.0; 3])];
+            add_forest_velocities(
+                &trees,
+                theta,
+                CoreModel::MookCutoff,
+                1e-3,
+                &targets,
+                &mut in_place,
+            );
+            let rms = |a: &[V3], b: &[V3]| {
+                let e2: f64 = a
+                    .iter()
+                    .zip(b)
+                    .map(|(p, q)| dot(sub(*p, *q), sub(*p, *q)))
+                    .sum();
+                (e2 / want.iter().map(|v| dot(*v, *v)).sum::<f64>()).sqrt()
+            };
+            // Measured: 4.6e-17 and 2.4e-7 (70 targets), 2.7e-17 and 4.3e-7 (1280). The latter
+            // is the trees' own error on this pair of sheets, above the tolerance model's 1e-7
+            // (one tree over both: 7.7e-8 and 1.4e-7); a tree left out or counted twice, or an
+            // offset added instead of taken off, is an error of order one.
+            let (frame, tree) = (rms(&got, &in_place), rms(&in_place, &want));
+            assert!(
+                frame < 1e-14,
+                "{n} targets: moved frame against in place {frame:e}"
+            );
+            assert!(
+                tree < 10.0 * tol,
+                "{n} targets: tree against direct {tree:e}"
+            );
+        }
+    }
+
     /// The kept tree gives what a tree built anew gives, bit for bit, and is rebuilt when the
     /// circulations of its lattice change (a stale tree would keep the old values).
     #[test]
@@ -1521,15 +1699,8 @@ mod tests {
             let grid = sheet(30, 12, g0);
             let want = fresh(&grid, &targets);
             let mut got = vec![[0.0; 3]; targets.len()];
-            cache.add_velocities(
-                (&[], &[g0]),
-                || vec![grid],
-                0.3,
-                CoreModel::MookCutoff,
-                1e-3,
-                &targets,
-                &mut got,
-            );
+            let tree = cache.tree((&[], &[g0]), || vec![grid]);
+            tree.add_velocities(0.3, CoreModel::MookCutoff, 1e-3, &targets, &mut got);
             let bits = |v: &[V3]| v.iter().flatten().map(|x| x.to_bits()).collect::<Vec<_>>();
             assert_eq!(bits(&got), bits(&want), "circulation offset {g0}");
         }

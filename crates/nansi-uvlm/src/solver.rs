@@ -14,7 +14,9 @@
 use crate::biot_savart::{RingGrid, RingLattice, VortexCore};
 use crate::error::{count, finite, invalid, positive, Result, UvlmError};
 use crate::flow::FlowField;
-use crate::induction::{Evaluator, InductionParams, Purpose, TreeCache};
+use crate::induction::{
+    add_forest_velocities, Evaluator, InductionParams, Purpose, SourceTree, TreeCache,
+};
 use crate::lattice::{Lattice, PanelGeometry};
 use crate::loads::{load_fraction, Loads};
 use crate::vec3::{add, cross, dot, norm, scale, station, sub, V3};
@@ -160,6 +162,11 @@ pub struct UvlmCheckpoint {
     strips: Vec<crate::stall::StripCorrection>,
 }
 
+/// Segments (images included) of a block of drifting wake rows in one kept source tree
+/// ([`Uvlm::kept_trees`]): a few leaves' worth of the tree's far end per block, so that the two
+/// blocks rebuilt a step are small against the wake, and few enough trees to traverse.
+const DRIFT_BLOCK_SEGMENTS: usize = 2048;
+
 /// Unsteady vortex-lattice solver state: surface, wake, circulations and the factored
 /// influence matrix.
 pub struct Uvlm {
@@ -174,8 +181,11 @@ pub struct Uvlm {
     /// Surface nodes of the factorisation in `lu`.
     lu_nodes: Vec<V3>,
     loads: Option<Loads>,
-    /// Source tree of the wake rows behind the first (fixed within a step) for the tree code.
+    /// Source tree of the wake rows behind the first (fixed within a step) that move on their
+    /// own, for the tree code ([`Uvlm::kept_trees`]).
     fixed_wake: TreeCache,
+    /// Source trees of the blocks of wake rows in the wake's drifting frame, by block number.
+    drifting_wake: Vec<(u64, TreeCache)>,
     aic_builds: usize,
     /// Equivalent-strip stall correction (paper §VI), applied to every solve.
     stall: Option<std::sync::Arc<crate::stall::StallModel>>,
@@ -228,6 +238,7 @@ impl Uvlm {
             lu_nodes: Vec::new(),
             loads: None,
             fixed_wake: TreeCache::default(),
+            drifting_wake: Vec::new(),
             aic_builds: 0,
             stall: None,
             last_dt: f64::INFINITY,
@@ -519,10 +530,10 @@ impl Uvlm {
                     && rings_mirrored(nc, &|i, j| self.gamma[i * ns + j])))
     }
 
-    /// [`Uvlm::induced`] at every target. Direct:
-    /// one lattice. Tree: the bound rings and wake row 0, which move with the surface, in a tree
-    /// of their own; the rows behind, fixed within the step, in the tree kept in
-    /// `fixed_wake` (built once per step, not once per evaluation).
+    /// [`Uvlm::induced`] at every target. Direct: one lattice. Tree: the bound rings and wake
+    /// row 0, which move with the surface, on their own; the rows behind, fixed within the
+    /// step, from the trees of [`Uvlm::kept_trees`] (built once per step at most, not once per
+    /// evaluation).
     fn induced_all(&mut self, targets: &[V3], with_bound: bool, purpose: Purpose) -> Vec<V3> {
         let mut v = vec![[0.0; 3]; targets.len()];
         let (model, rc) = (self.params.core.model, self.core_radius_m);
@@ -530,36 +541,114 @@ impl Uvlm {
         let behind = rows.saturating_sub(1);
         let images = if self.params.symmetry { 2 } else { 1 };
         let fixed_segments = RingGrid::edge_count(behind, self.panels.ns) * images;
-        let evaluator = self
-            .params
-            .induction
-            .evaluator(fixed_segments, model, purpose);
+        let induction = self.params.induction;
+        let evaluator = induction.evaluator(fixed_segments, model, purpose);
         // Direct: every row here; tree: the rows that move with the surface here, the rest from
         // the kept tree.
         let moving = match evaluator {
             Evaluator::Direct => 0..rows,
             Evaluator::Tree { .. } => 0..rows.min(1),
         };
+        let near_rows = moving.len();
         let near = self.grids(with_bound, moving);
-        evaluator.add_velocities(&near.iter().collect::<Vec<_>>(), model, rc, targets, &mut v);
-        if let (Evaluator::Tree { theta }, true) = (evaluator, behind > 0) {
-            // Rows 1.. are their node rows 1.. and ring circulations 1.., and the solver's
-            // strip count and symmetry, which do not change.
-            let ns = self.panels.ns;
-            let mut cache = std::mem::take(&mut self.fixed_wake);
-            let key = (&self.wake.nodes()[ns + 1..], &self.wake.gamma()[ns..]);
-            cache.add_velocities(
-                key,
-                || self.grids(false, 1..rows),
-                theta,
-                model,
-                rc,
-                targets,
-                &mut v,
+        let near: Vec<&RingGrid> = near.iter().collect();
+        // The tree code's moving rows change at every evaluation. The free wake's nodes, most
+        // of them far from the surface, take them from a tree of their own, traversed with the
+        // kept trees; control and load points lie beside them, where a tree would sum nearly
+        // every pair directly, so they take them by direct summation (by their own count
+        // under `auto`: a few hundred segments).
+        let near_tree = match (evaluator, purpose) {
+            (Evaluator::Tree { .. }, Purpose::WakeAdvance) => Some(SourceTree::new(&near)),
+            _ => None,
+        };
+        if near_tree.is_none() {
+            let bound_rows = if with_bound { self.panels.nc } else { 0 };
+            let moving_segments =
+                RingGrid::edge_count(bound_rows + near_rows, self.panels.ns) * images;
+            induction
+                .evaluator(moving_segments, model, purpose)
+                .add_velocities(&near, model, rc, targets, &mut v);
+        }
+        if let Evaluator::Tree { theta } = evaluator {
+            let (fixed, drifting) = match behind {
+                0 => Default::default(),
+                _ => self.kept_trees(),
+            };
+            let mut trees = Vec::with_capacity(2 + drifting.len());
+            trees.extend(near_tree.as_ref().map(|t| (t, [0.0; 3])));
+            trees.extend(fixed.kept().map(|t| (t, [0.0; 3])));
+            let offset = self.wake.frame().map_or([0.0; 3], |f| f.offset);
+            trees.extend(
+                drifting
+                    .iter()
+                    .filter_map(|(_, c)| c.kept())
+                    .map(|t| (t, offset)),
             );
-            self.fixed_wake = cache;
+            add_forest_velocities(&trees, theta, model, rc, targets, &mut v);
+            self.fixed_wake = fixed;
+            self.drifting_wake = drifting;
         }
         v
+    }
+
+    /// The source trees of the wake rows behind the first, brought up to date and taken out of
+    /// the solver (to be put back): rows `1..split` in `fixed_wake`, built again whenever they
+    /// move; rows `split..`, which drift in the wake's [`crate::wake::DriftFrame`], in blocks of
+    /// rows by the order they were shed, each built in the frame and kept while its rows stay
+    /// in it. A block changes as rows join or leave it (two blocks a step: the newest and the
+    /// oldest), the rest are kept across steps; in a HALE run whose far wake moves with the
+    /// freestream, three quarters of the tree's rows. Each tree is a function of its rows' nodes
+    /// (in its frame) and circulations alone, so keeping one changes no result.
+    fn kept_trees(&mut self) -> (TreeCache, Vec<(u64, TreeCache)>) {
+        let (ns, rows) = (self.panels.ns, self.wake.rows());
+        let width = ns + 1;
+        let w = &self.wake;
+        let split = w.frame().map_or(rows, |f| f.from.clamp(1, rows));
+        let mut fixed = std::mem::take(&mut self.fixed_wake);
+        if split > 1 {
+            // Rows 1..split are their node rows 1..=split and ring circulations 1..split, and
+            // the solver's strip count and symmetry, which do not change.
+            let key = (
+                &w.nodes()[width..(split + 1) * width],
+                &w.gamma()[ns..split * ns],
+            );
+            fixed.tree(key, || self.grids(false, 1..split));
+        } else {
+            fixed = TreeCache::default();
+        }
+        let mut old = std::mem::take(&mut self.drifting_wake);
+        let mut drifting = Vec::new();
+        if let Some(f) = w.frame().filter(|_| split < rows) {
+            let images = if self.params.symmetry { 2 } else { 1 };
+            let per_block = (DRIFT_BLOCK_SEGMENTS / (RingGrid::edge_count(1, ns) * images)).max(1);
+            let block_of = |i: usize| (w.shed_count() - 1 - i as u64) / per_block as u64;
+            let mut i0 = split;
+            while i0 < rows {
+                let id = block_of(i0);
+                let i1 = (i0..rows).find(|&i| block_of(i) != id).unwrap_or(rows);
+                let mut cache = old
+                    .iter()
+                    .position(|(k, _)| *k == id)
+                    .map_or_else(TreeCache::default, |k| old.swap_remove(k).1);
+                let local = &f.local[(i0 - f.from) * width..(i1 + 1 - f.from) * width];
+                cache.tree((local, &w.gamma()[i0 * ns..i1 * ns]), || {
+                    let grid = RingGrid::new(
+                        i1 - i0,
+                        ns,
+                        |i, j| local[i * width + j],
+                        |i, j| w.ring_gamma(i0 + i, j),
+                        self.params.symmetry,
+                    );
+                    match self.params.symmetry {
+                        true => vec![grid.mirrored(), grid],
+                        false => vec![grid],
+                    }
+                });
+                drifting.push((id, cache));
+                i0 = i1;
+            }
+        }
+        (fixed, drifting)
     }
 
     /// Right-hand side of Eq. 13 with the current wake.
@@ -704,7 +793,8 @@ impl Uvlm {
                 *v = add(*v, w);
             }
         }
-        self.wake.convect(&vel, dt);
+        let drift = self.drift(&vel);
+        self.wake.convect(&vel, dt, drift);
         let (nc, ns) = (self.panels.nc, self.panels.ns);
         let te = Self::trailing_row(&self.panels).to_vec();
         let g_te = self.gamma[(nc - 1) * ns..].to_vec();
@@ -712,6 +802,25 @@ impl Uvlm {
         self.gamma_prev.copy_from_slice(&self.gamma);
         self.loads = None;
         Ok(())
+    }
+
+    /// The node rows that move with the flow field alone, from the first of them on, with
+    /// their one velocity \[m/s\], when it is the same at each of them to the bit (a uniform
+    /// flow there) and, with symmetry, has no spanwise part (the mirror image then drifts
+    /// with them).
+    fn drift(&self, vel: &[V3]) -> Option<(usize, V3)> {
+        let width = self.panels.ns + 1;
+        let from = match (self.params.wake_model, self.params.free_wake_rows) {
+            (WakeModel::Prescribed, _) => 0,
+            (WakeModel::Free, Some(rows)) => rows.saturating_add(1),
+            (WakeModel::Free, None) => return None,
+        };
+        let far = vel
+            .get(from.saturating_mul(width)..)
+            .filter(|v| !v.is_empty())?;
+        let bits = |v: &V3| v.map(f64::to_bits);
+        let uniform = far.iter().all(|v| bits(v) == bits(&far[0]));
+        (uniform && !(self.params.symmetry && far[0][1] != 0.0)).then_some((from, far[0]))
     }
 
     /// One time step at `t` \[s\]: [`Uvlm::solve`] then [`Uvlm::advance_wake`]; returns the loads

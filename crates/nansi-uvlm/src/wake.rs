@@ -30,6 +30,26 @@ pub struct Wake {
     rows: usize,
     nodes: Vec<[f64; 3]>,
     gamma: Vec<f64>,
+    /// Ring rows shed since the start: ring row `i` is the `shed - 1 - i`-th.
+    #[serde(default)]
+    shed: u64,
+    #[serde(default)]
+    frame: Option<Box<DriftFrame>>,
+}
+
+/// The node rows that move with one uniform velocity (the flow field's alone, the same at
+/// each of them), kept in a frame that moves with it: node `k` of them is at `offset +
+/// local[k]`, and `local` does not change while they drift. A source tree built on `local`
+/// then serves every step a group of rings stays in the frame, where one on the nodes
+/// themselves would be built again each step (`crate::Uvlm`'s tree code).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub(crate) struct DriftFrame {
+    /// Where the frame's origin is \[m\].
+    pub(crate) offset: [f64; 3],
+    /// First node row in the frame.
+    pub(crate) from: usize,
+    /// Node coordinates in the frame \[m\], node rows `from..=rows` row-major.
+    pub(crate) local: Vec<[f64; 3]>,
 }
 
 impl Wake {
@@ -40,6 +60,8 @@ impl Wake {
             rows: 0,
             nodes: te.to_vec(),
             gamma: Vec::new(),
+            shed: 0,
+            frame: None,
         }
     }
     /// Number of ring rows.
@@ -66,22 +88,78 @@ impl Wake {
     pub fn ring_gamma(&self, i: usize, j: usize) -> f64 {
         self.gamma[i * self.ns + j]
     }
+    /// The ring rows shed since the start.
+    pub(crate) fn shed_count(&self) -> u64 {
+        self.shed
+    }
+    /// The frame of the node rows drifting with a uniform velocity, if any.
+    pub(crate) fn frame(&self) -> Option<&DriftFrame> {
+        self.frame.as_deref()
+    }
     /// Moves every node with its velocity \[m/s\] over `dt` \[s\] (explicit Euler, as the
     /// paper's wake convection, §III.C): the free wake passes the local fluid velocity, the
-    /// prescribed wake the flow field's alone.
-    pub(crate) fn convect(&mut self, velocities: &[[f64; 3]], dt: f64) {
-        for (x, v) in self.nodes.iter_mut().zip(velocities) {
+    /// prescribed wake the flow field's alone. `drift`: the node rows from `from` on all move
+    /// with the one velocity `v`; they then move as the frame of [`DriftFrame`], rows joining
+    /// it entering at their present place (within a rounding).
+    pub(crate) fn convect(
+        &mut self,
+        velocities: &[[f64; 3]],
+        dt: f64,
+        drift: Option<(usize, [f64; 3])>,
+    ) {
+        let step = |x: &mut [f64; 3], v: &[f64; 3]| {
             for k in 0..3 {
                 x[k] += v[k] * dt;
             }
+        };
+        let Some((from, v)) = drift.filter(|&(from, _)| from <= self.rows) else {
+            self.frame = None;
+            self.nodes
+                .iter_mut()
+                .zip(velocities)
+                .for_each(|(x, v)| step(x, v));
+            return;
+        };
+        let width = self.ns + 1;
+        let n0 = from * width;
+        let frame = self.frame.get_or_insert_with(|| {
+            Box::new(DriftFrame {
+                offset: [0.0; 3],
+                from: self.rows + 1,
+                local: Vec::new(),
+            })
+        });
+        if frame.from < from {
+            frame.local.drain(..(from - frame.from) * width);
+        } else if frame.from > from {
+            let o = frame.offset;
+            let entering = self.nodes[n0..frame.from * width]
+                .iter()
+                .map(|p| [p[0] - o[0], p[1] - o[1], p[2] - o[2]]);
+            frame.local.splice(0..0, entering);
         }
+        frame.from = from;
+        step(&mut frame.offset, &v);
+        let o = frame.offset;
+        for (x, q) in self.nodes[n0..].iter_mut().zip(&frame.local) {
+            *x = [q[0] + o[0], q[1] + o[1], q[2] + o[2]];
+        }
+        self.nodes[..n0]
+            .iter_mut()
+            .zip(velocities)
+            .for_each(|(x, v)| step(x, v));
     }
     /// Whether the node and circulation counts agree with `rows` and `ns` (a wake read back
     /// from a file).
     pub(crate) fn is_consistent(&self, ns: usize) -> bool {
+        let width = ns + 1;
         self.ns == ns
-            && self.nodes.len() == (self.rows + 1) * (ns + 1)
+            && self.nodes.len() == (self.rows + 1) * width
             && self.gamma.len() == self.rows * ns
+            && self.frame.as_ref().is_none_or(|f| {
+                (1..=self.rows + 1).contains(&f.from)
+                    && f.local.len() == (self.rows + 1 - f.from) * width
+            })
     }
     /// Glues node row 0 to the trailing-edge ring nodes.
     pub(crate) fn attach(&mut self, te: &[[f64; 3]]) {
@@ -93,10 +171,21 @@ impl Wake {
         self.nodes.splice(0..0, te.iter().copied());
         self.gamma.splice(0..0, g_te.iter().copied());
         self.rows += 1;
+        self.shed += 1;
+        if let Some(f) = &mut self.frame {
+            f.from += 1;
+        }
         if self.rows > max_rows {
             self.rows = max_rows;
             self.nodes.truncate((max_rows + 1) * (self.ns + 1));
             self.gamma.truncate(max_rows * self.ns);
+            if let Some(f) = &mut self.frame {
+                f.local
+                    .truncate((max_rows + 1).saturating_sub(f.from) * (self.ns + 1));
+            }
+            if self.frame.as_ref().is_some_and(|f| f.local.is_empty()) {
+                self.frame = None;
+            }
         }
     }
     /// Replaces the wake by one row of rings from `te` to `far` with circulations `g` (steady
@@ -107,5 +196,6 @@ impl Wake {
         self.nodes.extend_from_slice(far);
         self.gamma = g.to_vec();
         self.rows = 1;
+        self.frame = None;
     }
 }

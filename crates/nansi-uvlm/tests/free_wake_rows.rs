@@ -43,13 +43,13 @@ fn rows_behind_the_free_ones_move_with_the_freestream() {
     for i in 1..=rows {
         for j in 0..per_row {
             let (a, b) = (before[(i - 1) * per_row + j], after[i * per_row + j]);
-            // x + u dt, the same rounding as the convection's.
             let flown = [a[0] + u[0] * dt, a[1] + u[1] * dt, a[2] + u[2] * dt];
+            let off = (0..3).map(|k| (b[k] - flown[k]).abs()).fold(0.0, f64::max);
             if i - 1 > free {
-                assert_eq!(b, flown, "frozen node ({i}, {j})");
+                // They move as one frame (the wake's drifting frame): x + u dt to rounding.
+                assert!(off < 1e-13, "frozen node ({i}, {j}) off by {off:e} m");
             } else if j == per_row / 2 {
                 // Mid-span the free sheet sinks with its downwash, of order 1 % of U here.
-                let off = (0..3).map(|k| (b[k] - flown[k]).abs()).fold(0.0, f64::max);
                 assert!(
                     off > 1e-4 * u[0] * dt,
                     "free node ({i}, {j}) moved as the flow"

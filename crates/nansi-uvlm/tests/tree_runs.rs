@@ -136,3 +136,33 @@ fn the_advance_tolerance_acts_on_the_wake_alone() {
     assert!(moved(&advance) > 0.0 && moved(&surface) > 0.0);
     assert!(100.0 * da < ds, "advance {da:.3e}, surface {ds:.3e}");
 }
+
+/// The far wake drifting in its frame: rows behind the 20 free ones move with the freestream,
+/// and their trees are kept in blocks across steps while the newest block fills, the oldest
+/// loses rows to the 60-row limit and whole blocks leave (the half wing above, 120 steps:
+/// 60 of them at the limit). A block kept when it should have been rebuilt, or rows counted in
+/// two blocks or in none, moves the lift by far more than the tree's tolerance.
+#[test]
+fn kept_far_wake_blocks_equal_direct() {
+    let wing = WingGeometry::rectangular_half(36.576, 2.4384, 4, 24);
+    let lattice = Lattice::from_geometry(&wing).unwrap();
+    let fs = Freestream::from_alpha(12.192, 6.5f64.to_radians()).unwrap();
+    let reference = Reference::new(fs.velocity_m_s, 178.4, 2.4384, [0.6, 0.0, 0.0]).unwrap();
+    let run = RigidRun {
+        lattice,
+        params: UvlmParams {
+            max_wake_rows: 60,
+            free_wake_rows: Some(20),
+            symmetry: true,
+            ..Default::default()
+        },
+        motion: RigidMotion::default(),
+        dt_s: 0.05,
+        steps: 120,
+        reference,
+        stall: None,
+    };
+    let diff = cl_difference(run, &fs);
+    println!("drifting far wake: largest relative CL difference tree vs direct {diff:.2e}");
+    assert!(diff < 1e-6, "{diff}");
+}

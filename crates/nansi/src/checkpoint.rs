@@ -24,8 +24,9 @@ use serde::{Deserialize, Serialize};
 use std::io::Write;
 use std::path::Path;
 
-/// The checkpoint format this build writes and reads.
-pub const FORMAT_VERSION: u32 = 1;
+/// The checkpoint format this build writes and reads (2: the wake's drifting frame and shed
+/// count).
+pub const FORMAT_VERSION: u32 = 2;
 
 const MAGIC: &[u8; 8] = b"NANSICKP";
 const HEADER: usize = 8 + 4 + 8 + 4;
@@ -35,7 +36,7 @@ const HEADER: usize = 8 + 4 + 8 + 4;
 pub(crate) enum SolverCheckpoint {
     Structure(DynamicsCheckpoint),
     /// Taken after the step's solve, before its wake advance (as the step's record).
-    RigidWing(UvlmCheckpoint),
+    RigidWing(Box<UvlmCheckpoint>),
     Coupled {
         sim: Box<CoupledCheckpoint>,
         /// The start's outcome: angle of attack flown [deg] and gravity [m/s²] (the trim's),

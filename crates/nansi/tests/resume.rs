@@ -112,6 +112,17 @@ fn coupled_wing_with_free_wake_resumes_bitwise() {
     resumed_equals_straight(&small_hale(), 9);
 }
 
+/// With 4 free rows the rows behind drift in the wake's frame (a uniform freestream), and the
+/// tree code keeps their trees in blocks across steps: the frame is part of the checkpoint
+/// (without it the resumed run would start a new frame, a rounding apart).
+#[test]
+fn a_wake_drifting_in_its_frame_resumes_bitwise() {
+    let mut case = small_hale();
+    case.set("wake.free_rows", toml::Value::Integer(4)).unwrap();
+    case.set("wake.induction", "tree").unwrap();
+    resumed_equals_straight(&case, 9);
+}
+
 #[test]
 fn coupled_wing_from_trim_resumes_bitwise() {
     let mut case = small_hale();

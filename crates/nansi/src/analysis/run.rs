@@ -699,7 +699,7 @@ fn run_wing(
     ];
     let resume_at = match from {
         Some(c) => match &c.solver {
-            SolverCheckpoint::RigidWing(u) => Some((c.step, u)),
+            SolverCheckpoint::RigidWing(u) => Some((c.step, &**u)),
             _ => return Err(wrong_family()),
         },
         None => None,
@@ -740,7 +740,7 @@ fn run_wing(
         }
         let w = rec.range.check(u.stall_strips(), s.stall.as_ref());
         rec.warn(w);
-        if let Err(e) = rec.step_done(&info, || SolverCheckpoint::RigidWing(u.checkpoint())) {
+        if let Err(e) = rec.step_done(&info, || SolverCheckpoint::RigidWing(Box::new(u.checkpoint()))) {
             failure = Some(e);
             return false;
         }
