@@ -104,6 +104,8 @@ pub struct InductionParams {
     /// within a time step, so their tree is built once per step and serves the right-hand sides
     /// and loads of every coupling sub-iteration and the free wake's advance
     /// ([`crate::Uvlm`]); the crossover was measured on whole runs (`crates/nansi-uvlm/BENCHMARKS.md`).
+    /// The bound rings and wake row 0, which move with the surface, are counted on their own:
+    /// at control and load points they are summed directly below this count.
     pub auto_min_segments: usize,
 }
 
@@ -1056,16 +1058,15 @@ fn forest_velocities_on(
     local
         .par_chunks_mut(TARGET_LEAF)
         .enumerate()
-        // One scratch per rayon task, not per block (it is about 100 kB).
-        .for_each_init(
-            || BlockScratch::new(max_nodes),
-            |scratch, (task, o)| {
-                let ((t, root), lanes) = (parts[task % count], &blocks.lanes[task / count]);
-                let (tree, offset) = trees[t];
-                let shifted = lanes.shifted(offset);
+        .for_each(|(task, o)| {
+            let ((t, root), lanes) = (parts[task % count], &blocks.lanes[task / count]);
+            let (tree, offset) = trees[t];
+            let shifted = lanes.shifted(offset);
+            SCRATCH.with_borrow_mut(|scratch| {
+                scratch.fit(max_nodes);
                 add_block((tree, root), theta, (model, wide), rc, &shifted, scratch, o)
-            },
-        );
+            })
+        });
     for (k, &i) in blocks.order.iter().enumerate() {
         let (b, lane) = (k / TARGET_LEAF, k % TARGET_LEAF);
         let mut v = [0.0; 3];
@@ -1291,6 +1292,20 @@ impl BlockScratch {
             n: v(),
         }
     }
+
+    /// Makes room for leaves of up to `nodes` end nodes.
+    fn fit(&mut self, nodes: usize) {
+        if self.n.len() < nodes {
+            *self = Self::new(nodes);
+        }
+    }
+}
+
+thread_local! {
+    /// Each thread's block scratch (about 40 kB), kept across evaluations: one made and zeroed
+    /// per rayon task took 1.2 % of a HALE run.
+    static SCRATCH: std::cell::RefCell<BlockScratch> =
+        std::cell::RefCell::new(BlockScratch::new(0));
 }
 
 /// Whether every target of the block `t` is farther from every segment of `leaf` than the

@@ -1,6 +1,6 @@
 //! Reuse of the factored influence matrix across coupling sub-iterations is exact: cached and
 //! uncached runs give bitwise-identical histories, and so do 1 and 2 threads, with direct and
-//! tree-code induction.
+//! tree-code induction, with every wake row free and with a far wake drifting in its frame.
 
 use nansi_uvlm::*;
 
@@ -8,13 +8,18 @@ use nansi_uvlm::*;
 /// partitioned coupling does (two trial shapes, the last equal to the second: converged), then
 /// the wake advance. Returns the bits of CL, the force and every bound circulation at each
 /// sub-iteration, and the number of influence-matrix builds.
-fn history(reuse: bool, induction: Induction, threads: usize) -> (Vec<u64>, usize) {
+fn history(
+    reuse: bool,
+    (induction, free_rows): (Induction, Option<usize>),
+    threads: usize,
+) -> (Vec<u64>, usize) {
     let wing = WingGeometry::rectangular(8.0, 1.0, 4, 16);
     let lattice = Lattice::from_geometry(&wing).unwrap();
     let fs = Freestream::from_alpha(10.0, 5f64.to_radians()).unwrap();
     let reference = Reference::new(fs.velocity_m_s, 8.0, 1.0, [0.25, 0.0, 0.0]).unwrap();
     let params = UvlmParams {
         reuse_influence: reuse,
+        free_wake_rows: free_rows,
         induction: InductionParams {
             method: induction,
             ..Default::default()
@@ -57,7 +62,12 @@ fn history(reuse: bool, induction: Induction, threads: usize) -> (Vec<u64>, usiz
 
 #[test]
 fn cached_and_uncached_runs_are_bitwise_identical() {
-    for induction in [Induction::Direct, Induction::Tree] {
+    // 20 free rows: the 40 behind drift in the wake's frame, and the tree code keeps their
+    // trees across steps.
+    let settings = [Induction::Direct, Induction::Tree]
+        .into_iter()
+        .flat_map(|m| [(m, None), (m, Some(20))]);
+    for induction in settings {
         let (uncached, builds_uncached) = history(false, induction, 1);
         let (cached, builds_cached) = history(true, induction, 1);
         let (cached2, _) = history(true, induction, 2);

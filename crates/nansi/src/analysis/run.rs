@@ -740,7 +740,9 @@ fn run_wing(
         }
         let w = rec.range.check(u.stall_strips(), s.stall.as_ref());
         rec.warn(w);
-        if let Err(e) = rec.step_done(&info, || SolverCheckpoint::RigidWing(Box::new(u.checkpoint()))) {
+        if let Err(e) = rec.step_done(&info, || {
+            SolverCheckpoint::RigidWing(Box::new(u.checkpoint()))
+        }) {
             failure = Some(e);
             return false;
         }
