@@ -602,34 +602,48 @@ impl Uvlm {
     fn kept_trees(&mut self) -> (TreeCache, Vec<(u64, TreeCache)>) {
         let (ns, rows) = (self.panels.ns, self.wake.rows());
         let width = ns + 1;
-        let w = &self.wake;
-        let split = w.frame().map_or(rows, |f| f.from.clamp(1, rows));
         let mut fixed = std::mem::take(&mut self.fixed_wake);
-        if split > 1 {
-            // Rows 1..split are their node rows 1..=split and ring circulations 1..split, and
-            // the solver's strip count and symmetry, which do not change.
-            let key = (
-                &w.nodes()[width..(split + 1) * width],
-                &w.gamma()[ns..split * ns],
-            );
-            fixed.tree(key, || self.grids(false, 1..split));
-        } else {
-            fixed = TreeCache::default();
-        }
         let mut old = std::mem::take(&mut self.drifting_wake);
-        let mut drifting = Vec::new();
-        if let Some(f) = w.frame().filter(|_| split < rows) {
-            let images = if self.params.symmetry { 2 } else { 1 };
+        let this = &*self;
+        let w = &this.wake;
+        let split = w.frame().map_or(rows, |f| f.from.clamp(1, rows));
+        // The drifting blocks as (number, ring rows), each with its kept tree if any.
+        let mut drifting: Vec<(u64, Range<usize>, TreeCache)> = Vec::new();
+        if w.frame().is_some() && split < rows {
+            let images = if this.params.symmetry { 2 } else { 1 };
             let per_block = (DRIFT_BLOCK_SEGMENTS / (RingGrid::edge_count(1, ns) * images)).max(1);
             let block_of = |i: usize| (w.shed_count() - 1 - i as u64) / per_block as u64;
             let mut i0 = split;
             while i0 < rows {
                 let id = block_of(i0);
                 let i1 = (i0..rows).find(|&i| block_of(i) != id).unwrap_or(rows);
-                let mut cache = old
+                let cache = old
                     .iter()
                     .position(|(k, _)| *k == id)
                     .map_or_else(TreeCache::default, |k| old.swap_remove(k).1);
+                drifting.push((id, i0..i1, cache));
+                i0 = i1;
+            }
+        }
+        let free_rows = || {
+            if split > 1 {
+                // Rows 1..split are their node rows 1..=split and ring circulations 1..split,
+                // and the solver's strip count and symmetry, which do not change.
+                let key = (
+                    &w.nodes()[width..(split + 1) * width],
+                    &w.gamma()[ns..split * ns],
+                );
+                fixed.tree(key, || this.grids(false, 1..split));
+            } else {
+                fixed = TreeCache::default();
+            }
+        };
+        let drifting_rows = || {
+            let Some(f) = w.frame() else { return };
+            // Each block checked and, where it changed, built on a task of its own: a block is
+            // too small for the build's own split over threads.
+            drifting.par_iter_mut().for_each(|(_, rows, cache)| {
+                let (i0, i1) = (rows.start, rows.end);
                 let local = &f.local[(i0 - f.from) * width..(i1 + 1 - f.from) * width];
                 cache.tree((local, &w.gamma()[i0 * ns..i1 * ns]), || {
                     let grid = RingGrid::new(
@@ -637,17 +651,17 @@ impl Uvlm {
                         ns,
                         |i, j| local[i * width + j],
                         |i, j| w.ring_gamma(i0 + i, j),
-                        self.params.symmetry,
+                        this.params.symmetry,
                     );
-                    match self.params.symmetry {
+                    match this.params.symmetry {
                         true => vec![grid.mirrored(), grid],
                         false => vec![grid],
                     }
                 });
-                drifting.push((id, cache));
-                i0 = i1;
-            }
-        }
+            });
+        };
+        rayon::join(free_rows, drifting_rows);
+        let drifting = drifting.into_iter().map(|(id, _, c)| (id, c)).collect();
         (fixed, drifting)
     }
 
