@@ -163,9 +163,11 @@ pub struct UvlmCheckpoint {
 }
 
 /// Segments (images included) of a block of drifting wake rows in one kept source tree
-/// ([`Uvlm::kept_trees`]): a few leaves' worth of the tree's far end per block, so that the two
-/// blocks rebuilt a step are small against the wake, and few enough trees to traverse.
-const DRIFT_BLOCK_SEGMENTS: usize = 2048;
+/// ([`Uvlm::kept_trees`]): the two blocks rebuilt a step stay small against the wake, and the
+/// blocks few, since each is a far field of its own at a distant target (on `hale`, 2048
+/// took 4-6 % longer and 8192 up to 7 %; at 2048 the drifting blocks made 38 % of the
+/// far-field evaluations and 3 % of the near pairs).
+const DRIFT_BLOCK_SEGMENTS: usize = 4096;
 
 /// Unsteady vortex-lattice solver state: surface, wake, circulations and the factored
 /// influence matrix.
