@@ -199,3 +199,63 @@ impl Wake {
         self.frame = None;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The drifting frame through its transitions: formed, rows joining it, the free rows
+    /// growing past part of it, ended by a non-uniform step, formed again, cut by `max_rows`.
+    /// At every step the frame's nodes are `local + offset` to the bit, the counts agree, and
+    /// every node is where plain Euler steps put it, to rounding.
+    #[test]
+    fn the_drifting_frame_is_euler_to_rounding_through_its_transitions() {
+        let te: Vec<[f64; 3]> = (0..4).map(|j| [1.0, 0.5 * j as f64, 0.1]).collect();
+        let (mut framed, mut plain) = (Wake::new(&te), Wake::new(&te));
+        let u = [10.0, 0.0, 0.9];
+        let dt = 0.03;
+        // (node row the flow's own velocity starts at, whether it is uniform there)
+        let schedule = [
+            (2, true),
+            (2, true),
+            (3, true),
+            (1, true),
+            (2, false),
+            (2, true),
+        ];
+        for (n, &(from, uniform)) in schedule.iter().cycle().take(40).enumerate() {
+            let vel: Vec<[f64; 3]> = framed
+                .nodes()
+                .iter()
+                .enumerate()
+                .map(|(k, p)| {
+                    let own = k >= from * 4 && uniform;
+                    let w = if own { 0.0 } else { 0.3 * (p[0] + p[1]).sin() };
+                    [u[0], u[1] + w, u[2] - w]
+                })
+                .collect();
+            let drift = (uniform && from <= framed.rows()).then_some((from, u));
+            framed.convect(&vel, dt, drift);
+            plain.convect(&vel, dt, None);
+            let g: Vec<f64> = (0..3).map(|j| 1.0 + (n + j) as f64).collect();
+            framed.shed(&te, &g, 25);
+            plain.shed(&te, &g, 25);
+            assert!(framed.is_consistent(3), "step {n}");
+            if let Some(f) = framed.frame() {
+                for (p, q) in framed.nodes()[f.from * 4..].iter().zip(&f.local) {
+                    let at = [q[0] + f.offset[0], q[1] + f.offset[1], q[2] + f.offset[2]];
+                    assert_eq!(*p, at, "step {n}");
+                }
+            }
+            assert_eq!(framed.frame().is_some(), drift.is_some(), "step {n}");
+            let off = framed
+                .nodes()
+                .iter()
+                .zip(plain.nodes())
+                .flat_map(|(a, b)| (0..3).map(move |k| (a[k] - b[k]).abs()))
+                .fold(0.0, f64::max);
+            assert!(off < 1e-12, "step {n}: {off:e} m from plain Euler");
+        }
+        assert_eq!((framed.rows(), framed.shed_count()), (25, 40));
+    }
+}
