@@ -1656,28 +1656,15 @@ mod tests {
                 &targets,
                 &mut want,
             );
-            let (t_near, t_far) = (SourceTree::new(&[&near]), SourceTree::new(&[&far_moved]));
-            let mut got = vec![[0.0; 3]; n];
-            let trees = [(&t_near, [0.0; 3]), (&t_far, offset)];
-            add_forest_velocities(
-                &trees,
-                theta,
-                CoreModel::MookCutoff,
-                1e-3,
-                &targets,
-                &mut got,
-            );
-            let t_in_place = SourceTree::new(&[&far]);
-            let mut in_place = vec![[0.0; 3]; n];
-            let trees = [(&t_near, [0.0; 3]), (&t_in_place, [0.0; 3])];
-            add_forest_velocities(
-                &trees,
-                theta,
-                CoreModel::MookCutoff,
-                1e-3,
-                &targets,
-                &mut in_place,
-            );
+            let t_near = SourceTree::new(&[&near]);
+            let with_near = |far: &SourceTree, offset: V3| {
+                let mut v = vec![[0.0; 3]; n];
+                let trees = [(&t_near, [0.0; 3]), (far, offset)];
+                add_forest_velocities(&trees, theta, CoreModel::MookCutoff, 1e-3, &targets, &mut v);
+                v
+            };
+            let got = with_near(&SourceTree::new(&[&far_moved]), offset);
+            let in_place = with_near(&SourceTree::new(&[&far]), [0.0; 3]);
             let rms = |a: &[V3], b: &[V3]| {
                 let e2: f64 = a
                     .iter()

@@ -49,34 +49,38 @@ fn rect_ar8_tree_equals_direct() {
     assert!(diff < 1e-6, "{diff}");
 }
 
-/// A HALE-like half wing with symmetry (mirror image of bound and wake): 4 x 24 panels, chord
-/// 2.4384 m, semispan 36.6 m, 12.192 m/s at 6.5 deg, U dt one chordwise panel, 150 steps.
-#[test]
-fn half_wing_with_symmetry_tree_equals_direct() {
+/// [`cl_difference`] on a HALE-like half wing with symmetry (mirror image of bound and wake):
+/// 4 x 24 panels, chord 2.4384 m, semispan 36.6 m, 12.192 m/s at 6.5 deg, U dt one chordwise
+/// panel, `steps` steps, with `params` (symmetry set).
+fn half_wing_difference(params: UvlmParams, steps: usize) -> f64 {
     let wing = WingGeometry::rectangular_half(36.576, 2.4384, 4, 24);
     let lattice = Lattice::from_geometry(&wing).unwrap();
     let fs = Freestream::from_alpha(12.192, 6.5f64.to_radians()).unwrap();
-    let reference = Reference::new(
-        fs.velocity_m_s,
-        2.0 * 36.576 * 2.4384,
-        2.4384,
-        [0.6, 0.0, 0.0],
-    )
-    .unwrap();
+    let area = 2.0 * 36.576 * 2.4384;
+    let reference = Reference::new(fs.velocity_m_s, area, 2.4384, [0.6, 0.0, 0.0]).unwrap();
     let run = RigidRun {
         lattice,
         params: UvlmParams {
-            max_wake_rows: 1000,
             symmetry: true,
-            ..Default::default()
+            ..params
         },
         motion: RigidMotion::default(),
         dt_s: 0.05,
-        steps: 150,
+        steps,
         reference,
         stall: None,
     };
-    let diff = cl_difference(run, &fs);
+    cl_difference(run, &fs)
+}
+
+/// The half wing, 150 steps, its whole wake free.
+#[test]
+fn half_wing_with_symmetry_tree_equals_direct() {
+    let params = UvlmParams {
+        max_wake_rows: 1000,
+        ..Default::default()
+    };
+    let diff = half_wing_difference(params, 150);
     println!("half wing: largest relative CL difference tree vs direct {diff:.2e}");
     assert!(diff < 1e-6, "{diff}");
 }
@@ -144,25 +148,12 @@ fn the_advance_tolerance_acts_on_the_wake_alone() {
 /// two blocks or in none, moves the lift by far more than the tree's tolerance.
 #[test]
 fn kept_far_wake_blocks_equal_direct() {
-    let wing = WingGeometry::rectangular_half(36.576, 2.4384, 4, 24);
-    let lattice = Lattice::from_geometry(&wing).unwrap();
-    let fs = Freestream::from_alpha(12.192, 6.5f64.to_radians()).unwrap();
-    let reference = Reference::new(fs.velocity_m_s, 178.4, 2.4384, [0.6, 0.0, 0.0]).unwrap();
-    let run = RigidRun {
-        lattice,
-        params: UvlmParams {
-            max_wake_rows: 60,
-            free_wake_rows: Some(20),
-            symmetry: true,
-            ..Default::default()
-        },
-        motion: RigidMotion::default(),
-        dt_s: 0.05,
-        steps: 120,
-        reference,
-        stall: None,
+    let params = UvlmParams {
+        max_wake_rows: 60,
+        free_wake_rows: Some(20),
+        ..Default::default()
     };
-    let diff = cl_difference(run, &fs);
+    let diff = half_wing_difference(params, 120);
     println!("drifting far wake: largest relative CL difference tree vs direct {diff:.2e}");
     assert!(diff < 1e-6, "{diff}");
 }
