@@ -1138,9 +1138,7 @@ impl BlockLanes {
             radius,
         }
     }
-}
 
-impl BlockLanes {
     /// The block in a frame whose origin is at `offset` \[m\].
     fn shifted(&self, offset: V3) -> Self {
         if offset == [0.0; 3] {

@@ -460,9 +460,23 @@ impl Uvlm {
                 sym,
             )
         };
-        match sym {
+        self.with_image(grid)
+    }
+
+    /// `grid` and, with symmetry, its mirror image about y = 0.
+    fn with_image(&self, grid: RingGrid) -> Vec<RingGrid> {
+        match self.params.symmetry {
             true => vec![grid.mirrored(), grid],
             false => vec![grid],
+        }
+    }
+
+    /// Lattices a wake row stands for: 2 with symmetry (its mirror image), else 1.
+    fn images(&self) -> usize {
+        if self.params.symmetry {
+            2
+        } else {
+            1
         }
     }
 
@@ -541,8 +555,7 @@ impl Uvlm {
         let (model, rc) = (self.params.core.model, self.core_radius_m);
         let rows = self.wake.rows();
         let behind = rows.saturating_sub(1);
-        let images = if self.params.symmetry { 2 } else { 1 };
-        let fixed_segments = RingGrid::edge_count(behind, self.panels.ns) * images;
+        let fixed_segments = RingGrid::edge_count(behind, self.panels.ns) * self.images();
         let induction = self.params.induction;
         let evaluator = induction.evaluator(fixed_segments, model, purpose);
         // Direct: every row here; tree: the rows that move with the surface here, the rest from
@@ -561,16 +574,20 @@ impl Uvlm {
         // under `auto`: a few hundred segments).
         let near_tree = match (evaluator, purpose) {
             (Evaluator::Tree { .. }, Purpose::WakeAdvance) => Some(SourceTree::new(&near)),
-            _ => None,
+            (Evaluator::Tree { .. }, Purpose::Surface) => {
+                let bound_rows = if with_bound { self.panels.nc } else { 0 };
+                let moving_segments =
+                    RingGrid::edge_count(bound_rows + near_rows, self.panels.ns) * self.images();
+                induction
+                    .evaluator(moving_segments, model, purpose)
+                    .add_velocities(&near, model, rc, targets, &mut v);
+                None
+            }
+            (Evaluator::Direct, _) => {
+                evaluator.add_velocities(&near, model, rc, targets, &mut v);
+                None
+            }
         };
-        if near_tree.is_none() {
-            let bound_rows = if with_bound { self.panels.nc } else { 0 };
-            let moving_segments =
-                RingGrid::edge_count(bound_rows + near_rows, self.panels.ns) * images;
-            induction
-                .evaluator(moving_segments, model, purpose)
-                .add_velocities(&near, model, rc, targets, &mut v);
-        }
         if let Evaluator::Tree { theta } = evaluator {
             let (fixed, drifting) = match behind {
                 0 => Default::default(),
@@ -612,8 +629,8 @@ impl Uvlm {
         // The drifting blocks as (number, ring rows), each with its kept tree if any.
         let mut drifting: Vec<(u64, Range<usize>, TreeCache)> = Vec::new();
         if w.frame().is_some() && split < rows {
-            let images = if this.params.symmetry { 2 } else { 1 };
-            let per_block = (DRIFT_BLOCK_SEGMENTS / (RingGrid::edge_count(1, ns) * images)).max(1);
+            let per_block =
+                (DRIFT_BLOCK_SEGMENTS / (RingGrid::edge_count(1, ns) * this.images())).max(1);
             let block_of = |i: usize| (w.shed_count() - 1 - i as u64) / per_block as u64;
             let mut i0 = split;
             while i0 < rows {
@@ -648,17 +665,13 @@ impl Uvlm {
                 let (i0, i1) = (rows.start, rows.end);
                 let local = &f.local[(i0 - f.from) * width..(i1 + 1 - f.from) * width];
                 cache.tree((local, &w.gamma()[i0 * ns..i1 * ns]), || {
-                    let grid = RingGrid::new(
+                    this.with_image(RingGrid::new(
                         i1 - i0,
                         ns,
                         |i, j| local[i * width + j],
                         |i, j| w.ring_gamma(i0 + i, j),
                         this.params.symmetry,
-                    );
-                    match this.params.symmetry {
-                        true => vec![grid.mirrored(), grid],
-                        false => vec![grid],
-                    }
+                    ))
                 });
             });
         };
